@@ -1,0 +1,20 @@
+"""desaxe solver: engine friction with a crankshaft offset (Cho, Kim, Oh & Han 2003).
+
+A plain library: validated SI inputs in, results out; no web, no database.
+
+Module map
+----------
+params      frozen SI inputs: engine, operating point, case, options
+presets     the built-in engine ``paper-l4-1.5``, the load presets, the defaults table
+kinematics  piston and rod kinematics with crank and pin offset, dead centres, feasibility
+pressure    cylinder pressure: measured trace (periodic spline) or single-zone Wiebe model
+dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
+result      named series with units and their export, the summary
+case        ``run_case``: the one entry point the workers call
+"""
+
+from solver.case import SOLVER_VERSION, run_case
+from solver.params import Case, InputError
+from solver.result import Result
+
+__all__ = ["SOLVER_VERSION", "Case", "InputError", "Result", "run_case"]

@@ -1,0 +1,119 @@
+"""``run_case``: the one entry point the workers call (MODEL §9).
+
+The crank train is always solved: kinematics, pressure, forces, bearing loads.
+Lubricated components (skirt, rings, bearings) register here as they are built
+(:data:`solver.params.BUILT_COMPONENTS`); asked-for components that this version
+does not have are listed in ``Result.components_unavailable`` and their outputs
+are absent.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from solver.dynamics import cylinder_forces, main_bearing_loads
+from solver.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.params import BUILT_COMPONENTS, Case, InputError
+from solver.pressure import cylinder_pressure
+from solver.result import BearingLoadSummary, Geometry, Result
+
+SOLVER_VERSION = "0.1.0"
+"""Part of every cache key: bump it whenever a result could change."""
+
+Progress = Callable[[float], None]
+
+
+def crank_angles(step_deg: float, n_cylinders: int = 4) -> np.ndarray:
+    """Crank angles [deg] over one cycle, 0 up to but not including 720.
+
+    The step must divide the firing interval ``720/n_cylinders`` so that every
+    cylinder's cycle falls on the same grid (main-bearing loads).
+    """
+    interval = 720.0 / n_cylinders
+    per_interval = round(interval / step_deg) if step_deg > 0 else 0
+    if not (
+        math.isfinite(step_deg)
+        and 0.05 <= step_deg <= 10.0
+        and abs(per_interval * step_deg - interval) <= 1e-9 * interval
+    ):
+        raise InputError(
+            "options.crank_step_deg", step_deg, f"in [0.05, 10] and dividing {interval:g} deg"
+        )
+    return step_deg * np.arange(per_interval * n_cylinders)
+
+
+def run_case(case: Case, progress: Progress | None = None) -> Result:
+    """Solve one case: one engine at one operating point and one crank offset."""
+    t0 = time.perf_counter()
+    report = progress or (lambda fraction: None)
+    engine, op = case.engine, case.operating_point
+    if not (math.isfinite(op.speed) and op.speed > 0.0):
+        raise InputError("operating_point.speed_rpm", op.speed_rpm, "> 0")
+    train = engine.crank_train
+    geom = crank_geometry(train, case.crank_offset)
+    deg = crank_angles(case.options.crank_step_deg, engine.crankshaft.n_cylinders)
+    theta = np.radians(deg)
+    kin = kinematics(geom, theta, op.speed)
+    trace = cylinder_pressure(op.pressure, geom, theta)
+    report(0.3)
+
+    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
+
+    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
+    report(0.8)
+
+    series: dict[str, np.ndarray] = {
+        "piston_position": kin.Y,
+        "piston_velocity": kin.Yd,
+        "piston_acceleration": kin.Ydd,
+        "rod_angle": kin.beta,
+        "cylinder_volume": cylinder_volume(geom, kin.Y),
+        "cylinder_pressure": trace.p,
+        "gas_force": forces.gas_force,
+        "axial_force": forces.axial_force,
+        "side_force": forces.side_force,
+        "rod_force": forces.rod_force,
+        "crank_torque": forces.crank_torque,
+        "conrod_load_x": forces.conrod_load_x,
+        "conrod_load_y": forces.conrod_load_y,
+        "conrod_load": np.hypot(forces.conrod_load_x, forces.conrod_load_y),
+    }
+    bearings = {"conrod": _load_summary(series["conrod_load"])}
+    for j in range(mains.x.shape[0]):
+        series[f"main{j + 1}_load_x"] = mains.x[j]
+        series[f"main{j + 1}_load_y"] = mains.y[j]
+        series[f"main{j + 1}_load"] = mains.magnitude[j]
+        bearings[f"main{j + 1}"] = _load_summary(mains.magnitude[j])
+
+    asked = tuple(dict.fromkeys(case.options.components))
+    solved = tuple(c for c in asked if c in BUILT_COMPONENTS)
+    unavailable = tuple(c for c in asked if c not in BUILT_COMPONENTS)
+    report(1.0)
+    return Result(
+        crank_deg=deg,
+        series=series,
+        geometry=Geometry(
+            rod_length=geom.rod_length,
+            crank_radius=geom.crank_radius,
+            stroke=geom.stroke,
+            displacement=geom.displacement,
+            compression_ratio=geom.compression_ratio,
+            crank_offset=geom.crank_offset,
+            pin_offset=geom.pin_offset,
+            tdc_deg=math.degrees(geom.tdc),
+            bdc_deg=math.degrees(geom.bdc),
+        ),
+        bearings=bearings,
+        components=solved,
+        components_unavailable=unavailable,
+        pressure_info=trace.info,
+        convergence={"cycles": 1, "residual": 0.0, "wall_s": time.perf_counter() - t0},
+    )
+
+
+def _load_summary(magnitude: np.ndarray) -> BearingLoadSummary:
+    return BearingLoadSummary(max_load=float(magnitude.max()), mean_load=float(magnitude.mean()))

@@ -1,0 +1,140 @@
+"""Results of a case: named series in SI with their export units, and the summary.
+
+The solver keeps SI inside. :data:`SERIES` is the one table that gives each series
+its unit and its exported name (the name the HTTP API uses, unit in the name, see
+``shared/API.md``). Components not solved leave their series and summary fields out:
+absent, never zeros.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class SeriesSpec:
+    si_unit: str
+    export_name: str
+    scale: float
+    """Multiply the SI value by this to get the exported unit."""
+    description: str
+
+
+def _spec(si_unit: str, export_name: str, scale: float, description: str) -> SeriesSpec:
+    return SeriesSpec(si_unit, export_name, scale, description)
+
+
+DEG = 180.0 / math.pi
+
+SERIES: dict[str, SeriesSpec] = {
+    "crank_angle": _spec("deg", "crank_deg", 1.0, "crank angle, firing TDC near 360"),
+    "piston_position": _spec("m", "piston_position_mm", 1e3, "distance of the pin from TDC"),
+    "piston_velocity": _spec("m/s", "piston_velocity_m_s", 1.0, "dY/dt, + away from the head"),
+    "piston_acceleration": _spec("m/s2", "piston_acceleration_m_s2", 1.0, "d2Y/dt2"),
+    "rod_angle": _spec("rad", "rod_angle_deg", DEG, "con-rod angle beta, + leaning to thrust"),
+    "cylinder_volume": _spec("m3", "cylinder_volume_cc", 1e6, "cylinder volume"),
+    "cylinder_pressure": _spec("Pa", "cylinder_pressure_bar", 1e-5, "absolute gas pressure"),
+    "gas_force": _spec("N", "gas_force_N", 1.0, "(p - p_crankcase) A, + towards the crank"),
+    "axial_force": _spec("N", "axial_force_N", 1.0, "gas plus reciprocating inertia force"),
+    "side_force": _spec("N", "side_force_N", 1.0, "lateral pin force, + pressing to thrust"),
+    "rod_force": _spec("N", "rod_force_N", 1.0, "force along the rod, + compression"),
+    "crank_torque": _spec("N m", "crank_torque_Nm", 1.0, "torque of one cylinder on the crank"),
+    "conrod_load_x": _spec("N", "conrod_load_x_N", 1.0, "big-end load across the rod"),
+    "conrod_load_y": _spec("N", "conrod_load_y_N", 1.0, "big-end load along the rod"),
+    "conrod_load": _spec("N", "conrod_load_N", 1.0, "big-end load magnitude"),
+}
+for _j in range(1, 6):
+    SERIES[f"main{_j}_load_x"] = _spec("N", f"main{_j}_load_x_N", 1.0, f"main {_j} load, x")
+    SERIES[f"main{_j}_load_y"] = _spec("N", f"main{_j}_load_y_N", 1.0, f"main {_j} load, y")
+    SERIES[f"main{_j}_load"] = _spec("N", f"main{_j}_load_N", 1.0, f"main {_j} load magnitude")
+
+EXPORT_NAMES: dict[str, str] = {spec.export_name: key for key, spec in SERIES.items()}
+
+
+@dataclass(frozen=True)
+class BearingLoadSummary:
+    max_load: float
+    """[N]"""
+    mean_load: float
+    """Cycle mean of the load magnitude [N]."""
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The geometry actually used after the offset adjustment (MODEL §2)."""
+
+    rod_length: float
+    crank_radius: float
+    stroke: float
+    displacement: float
+    compression_ratio: float
+    crank_offset: float
+    pin_offset: float
+    tdc_deg: float
+    bdc_deg: float
+
+
+@dataclass(frozen=True)
+class Result:
+    """Everything a case returns. ``series`` are SI arrays over ``crank_deg``."""
+
+    crank_deg: np.ndarray
+    series: Mapping[str, np.ndarray]
+    geometry: Geometry
+    bearings: Mapping[str, BearingLoadSummary]
+    components: tuple[str, ...]
+    """Components solved in this result."""
+    components_unavailable: tuple[str, ...] = ()
+    """Components asked for that this solver version does not have yet."""
+    pressure_info: Mapping[str, float] = field(default_factory=dict)
+    convergence: Mapping[str, float] = field(default_factory=dict)
+
+    def export_series(self, fields: list[str] | None = None) -> dict[str, list[float]]:
+        """Columnar series in the exported units, ``crank_deg`` first."""
+        out: dict[str, list[float]] = {"crank_deg": self.crank_deg.tolist()}
+        for key, values in self.series.items():
+            spec = SERIES[key]
+            if fields is not None and spec.export_name not in fields:
+                continue
+            out[spec.export_name] = (np.asarray(values) * spec.scale).tolist()
+        return out
+
+    def export_summary(self) -> dict[str, Any]:
+        """The summary in the API's shape and units (``shared/API.md``)."""
+        g = self.geometry
+        side = np.asarray(self.series["side_force"])
+        bearings: dict[str, Any] = {
+            name: {"max_load_kN": b.max_load * 1e-3, "mean_load_kN": b.mean_load * 1e-3}
+            for name, b in self.bearings.items()
+        }
+        return {
+            "geometry": {
+                "rod_length_mm": g.rod_length * 1e3,
+                "crank_radius_mm": g.crank_radius * 1e3,
+                "stroke_mm": g.stroke * 1e3,
+                "displacement_cc": g.displacement * 1e6,
+                "compression_ratio": g.compression_ratio,
+                "crank_offset_mm": g.crank_offset * 1e3,
+                "pin_offset_mm": g.pin_offset * 1e3,
+                "tdc_deg": g.tdc_deg,
+                "bdc_deg": g.bdc_deg,
+            },
+            "side_force": {
+                "max_thrust_N": float(max(side.max(), 0.0)),
+                "max_antithrust_N": float(max(-side.min(), 0.0)),
+                "mean_abs_N": float(np.mean(np.abs(side))),
+            },
+            "bearings": bearings,
+            # per component once solved; an unsolved component is absent, never zero
+            "power_loss_W": {},
+            "fmep_kPa": {},
+            "pressure": dict(self.pressure_info),
+            "components": list(self.components),
+            "components_unavailable": list(self.components_unavailable),
+            "convergence": dict(self.convergence),
+        }

@@ -1,0 +1,77 @@
+"""run_case: the shape of a result and its export."""
+
+import math
+
+import numpy as np
+import pytest
+
+from solver.case import run_case
+from solver.params import Options
+from solver.result import EXPORT_NAMES
+from tests.solver.conftest import full_load_case
+
+API_SERIES = [
+    "crank_deg",
+    "piston_position_mm",
+    "piston_velocity_m_s",
+    "piston_acceleration_m_s2",
+    "rod_angle_deg",
+    "cylinder_pressure_bar",
+    "gas_force_N",
+    "side_force_N",
+    "rod_force_N",
+    "conrod_load_x_N",
+    "conrod_load_y_N",
+    *[f"main{j}_load_N" for j in range(1, 6)],
+]
+
+
+def test_a_result_exports_the_api_series_over_one_cycle():
+    r = run_case(full_load_case(12.0))
+    out = r.export_series()
+    for name in API_SERIES:
+        assert name in out
+        assert len(out[name]) == 720
+    assert out["crank_deg"][0] == 0.0
+    assert out["crank_deg"][-1] == 719.0
+    assert set(out) - {"crank_deg"} <= set(EXPORT_NAMES)
+    # units: mm and bar at the boundary
+    assert max(out["piston_position_mm"]) == pytest.approx(83.5, rel=1e-3)
+    assert max(out["cylinder_pressure_bar"]) == pytest.approx(43.92, rel=0.01)
+
+
+def test_the_summary_reports_the_geometry_used():
+    s = run_case(full_load_case(25.0)).export_summary()
+    g = s["geometry"]
+    assert g["stroke_mm"] == pytest.approx(83.5, rel=1e-9)
+    assert g["displacement_cc"] == pytest.approx(math.pi / 4 * 7.55**2 * 8.35, rel=1e-9)
+    assert g["rod_length_mm"] > 131.0
+    assert g["crank_radius_mm"] < 41.75
+    assert 0.0 < g["tdc_deg"] < 10.0
+    assert g["bdc_deg"] > 180.0
+    assert s["side_force"]["mean_abs_N"] > 0.0
+
+
+def test_unbuilt_components_are_absent_not_zero():
+    case = full_load_case(0.0)
+    from dataclasses import replace
+
+    r = run_case(replace(case, options=Options(components=("skirt", "rings"))))
+    s = r.export_summary()
+    assert s["components_unavailable"] == ["skirt", "rings"]
+    assert "skirt" not in s.get("power_loss_W", {})
+    assert not any(k.startswith("skirt") for k in r.export_series())
+
+
+def test_a_finer_step_converges_on_the_same_peaks():
+    coarse = run_case(full_load_case(12.0, step_deg=1.0)).export_summary()["bearings"]["conrod"]
+    fine = run_case(full_load_case(12.0, step_deg=0.25)).export_summary()["bearings"]["conrod"]
+    assert fine["max_load_kN"] == pytest.approx(coarse["max_load_kN"], rel=2e-3)
+    assert fine["mean_load_kN"] == pytest.approx(coarse["mean_load_kN"], rel=2e-3)
+
+
+def test_progress_is_reported_up_to_one():
+    seen = []
+    run_case(full_load_case(0.0), progress=seen.append)
+    assert seen[-1] == 1.0
+    assert np.all(np.diff(seen) >= 0)
