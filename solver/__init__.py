@@ -13,8 +13,8 @@ result      named series with units and their export, the summary
 case        ``run_case``: the one entry point the workers call
 """
 
-from solver.case import SOLVER_VERSION, run_case
+from solver.case import SOLVER_VERSION, run_case, warm
 from solver.params import Case, InputError
 from solver.result import Result
 
-__all__ = ["SOLVER_VERSION", "Case", "InputError", "Result", "run_case"]
+__all__ = ["SOLVER_VERSION", "Case", "InputError", "Result", "run_case", "warm"]

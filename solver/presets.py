@@ -192,3 +192,38 @@ def load_preset(
     else:
         target = ImepTarget(imep=interp(lambda lp: lp.target.imep))  # type: ignore[union-attr]
     return SyntheticPressure(comb, target)
+
+
+def defaults_markdown() -> str:
+    """The defaults table of ``paper-l4-1.5`` as Markdown (README, ``desaxe presets --table``)."""
+    rows = ["| input | default | source or reason |", "| --- | --- | --- |"]
+    rows += [f"| `{d.path}` | {d.value} | {d.source} |" for d in DEFAULTS]
+    return "\n".join(rows)
+
+
+def load_presets_markdown(engine: Engine = PAPER_L4) -> str:
+    """The load presets with the peak, its angle and the IMEP they give at zero offset."""
+    from solver.kinematics import crank_geometry
+    from solver.pressure import cylinder_pressure
+
+    geom = crank_geometry(engine.crank_train, 0.0)
+    theta = np.radians(np.arange(0.0, 720.0, 0.5))
+    rows = [
+        "| load | speed [rpm] | intake [bar] | start [deg ATDC] | burn [deg] | target "
+        "| peak [bar] | peak at [deg ATDC] | IMEP [bar] |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for load, table in LOAD_PRESETS.items():
+        for speed, lp in table.items():
+            info = cylinder_pressure(load_preset(load, speed), geom, theta).info
+            target = (
+                f"peak {lp.target.peak_pressure * 1e-5:.2f} bar"
+                if isinstance(lp.target, PeakTarget)
+                else f"IMEP {lp.target.imep * 1e-5:.2f} bar"
+            )
+            rows.append(
+                f"| {load} | {speed:.0f} | {lp.intake_pressure * 1e-5:.2f} | {lp.start_deg:.2f} "
+                f"| {lp.duration_deg:.0f} | {target} | {info['peak_pressure_bar']:.1f} "
+                f"| {info['peak_deg_atdc']:.1f} | {info['imep_bar']:.1f} |"
+            )
+    return "\n".join(rows)
