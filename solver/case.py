@@ -15,9 +15,10 @@ from collections.abc import Callable
 
 import numpy as np
 
+from solver.components import ComponentResult, CrankTrainState
 from solver.dynamics import cylinder_forces, main_bearing_loads
 from solver.kinematics import crank_geometry, cylinder_volume, kinematics
-from solver.params import BUILT_COMPONENTS, Case, InputError
+from solver.params import Case, InputError
 from solver.pressure import cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
 
@@ -25,6 +26,12 @@ SOLVER_VERSION = "0.1.0"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
+ComponentSolver = Callable[[CrankTrainState, Case], ComponentResult]
+
+COMPONENT_SOLVERS: dict[str, ComponentSolver] = {}
+"""The lubricated components this version solves, in the order they are solved.
+A component registers here when it is built; its name then joins
+:data:`solver.params.BUILT_COMPONENTS`."""
 
 
 def crank_angles(step_deg: float, n_cylinders: int = 4) -> np.ndarray:
@@ -59,12 +66,28 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
     theta = np.radians(deg)
     kin = kinematics(geom, theta, op.speed)
     trace = cylinder_pressure(op.pressure, geom, theta)
-    report(0.3)
 
     forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
 
     mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
-    report(0.8)
+    report(0.1)
+    state = CrankTrainState(
+        crank_deg=deg,
+        geom=geom,
+        kin=kin,
+        pressure=trace.p,
+        crankcase_pressure=train.crankcase_pressure,
+        forces=forces,
+        mains=mains,
+        engine=engine,
+    )
+    asked = tuple(dict.fromkeys(case.options.components))
+    solved = tuple(c for c in asked if c in COMPONENT_SOLVERS)
+    unavailable = tuple(c for c in asked if c not in COMPONENT_SOLVERS)
+    component_results: dict[str, ComponentResult] = {}
+    for k, name in enumerate(solved):
+        component_results[name] = COMPONENT_SOLVERS[name](state, case)
+        report(0.1 + 0.9 * (k + 1) / len(solved))
 
     series: dict[str, np.ndarray] = {
         "piston_position": kin.Y,
@@ -89,9 +112,8 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
         series[f"main{j + 1}_load"] = mains.magnitude[j]
         bearings[f"main{j + 1}"] = _load_summary(mains.magnitude[j])
 
-    asked = tuple(dict.fromkeys(case.options.components))
-    solved = tuple(c for c in asked if c in BUILT_COMPONENTS)
-    unavailable = tuple(c for c in asked if c not in BUILT_COMPONENTS)
+    for cr in component_results.values():
+        series.update(cr.series)
     report(1.0)
     return Result(
         crank_deg=deg,
@@ -111,7 +133,8 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
         components=solved,
         components_unavailable=unavailable,
         pressure_info=trace.info,
-        convergence={"cycles": 1, "residual": 0.0, "wall_s": time.perf_counter() - t0},
+        convergence={"wall_s": time.perf_counter() - t0},
+        component_results=component_results,
     )
 
 

@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from solver.components import ComponentResult
+
 
 @dataclass(frozen=True)
 class SeriesSpec:
@@ -52,6 +54,47 @@ for _j in range(1, 6):
     SERIES[f"main{_j}_load_x"] = _spec("N", f"main{_j}_load_x_N", 1.0, f"main {_j} load, x")
     SERIES[f"main{_j}_load_y"] = _spec("N", f"main{_j}_load_y_N", 1.0, f"main {_j} load, y")
     SERIES[f"main{_j}_load"] = _spec("N", f"main{_j}_load_N", 1.0, f"main {_j} load magnitude")
+
+# lubricated components (solver.components): present only when solved
+SERIES.update(
+    {
+        "skirt_e_top": _spec("m", "skirt_e_top_um", 1e6, "skirt-top eccentricity, + thrust"),
+        "skirt_e_bottom": _spec("m", "skirt_e_bottom_um", 1e6, "skirt-bottom eccentricity"),
+        "skirt_tilt": _spec("rad", "skirt_tilt_deg", DEG, "tilt (e_b - e_t)/L"),
+        "skirt_min_film": _spec("m", "skirt_min_film_um", 1e6, "least film, either side"),
+        "skirt_min_film_thrust": _spec("m", "skirt_min_film_thrust_um", 1e6, "thrust side"),
+        "skirt_min_film_antithrust": _spec(
+            "m", "skirt_min_film_antithrust_um", 1e6, "anti-thrust side"
+        ),
+        "skirt_hydro_force": _spec("N", "skirt_hydro_force_N", 1.0, "fluid normal force"),
+        "skirt_contact_force": _spec("N", "skirt_contact_force_N", 1.0, "asperity normal force"),
+        "skirt_friction": _spec("N", "skirt_friction_N", 1.0, "friction on the skirt, axial"),
+        "skirt_power": _spec("W", "skirt_power_W", 1.0, "|F_f U|"),
+        "rings_power": _spec("W", "rings_power_W", 1.0, "ring-pack friction power"),
+        "blowby": _spec("kg/s", "blowby_g_s", 1e3, "blow-by mass flow to the crankcase"),
+        "land1_pressure": _spec("Pa", "land1_pressure_bar", 1e-5, "between rings 1 and 2"),
+        "land2_pressure": _spec("Pa", "land2_pressure_bar", 1e-5, "between rings 2 and 3"),
+        "conrod_eccentricity": _spec("-", "conrod_eccentricity", 1.0, "eccentricity ratio"),
+        "conrod_attitude": _spec("rad", "conrod_attitude_deg", DEG, "attitude, rod frame"),
+        "conrod_min_film": _spec("m", "conrod_min_film_um", 1e6, "least film"),
+        "conrod_max_pressure": _spec("Pa", "conrod_max_pressure_MPa", 1e-6, "peak film pressure"),
+        "conrod_friction_torque": _spec("N m", "conrod_friction_torque_Nm", 1.0, "friction"),
+        "bearings_friction_torque": _spec(
+            "N m", "bearings_friction_torque_Nm", 1.0, "con-rod plus every main bearing"
+        ),
+        "bearings_power": _spec("W", "bearings_power_W", 1.0, "con-rod plus every main"),
+    }
+)
+for _i in range(1, 4):
+    SERIES[f"ring{_i}_min_film"] = _spec("m", f"ring{_i}_min_film_um", 1e6, f"ring {_i} film")
+    SERIES[f"ring{_i}_friction"] = _spec("N", f"ring{_i}_friction_N", 1.0, f"ring {_i} friction")
+    SERIES[f"ring{_i}_power"] = _spec("W", f"ring{_i}_power_W", 1.0, f"ring {_i} power")
+for _j in range(1, 6):
+    SERIES[f"main{_j}_eccentricity"] = _spec("-", f"main{_j}_eccentricity", 1.0, "ratio")
+    SERIES[f"main{_j}_min_film"] = _spec("m", f"main{_j}_min_film_um", 1e6, "least film")
+    SERIES[f"main{_j}_friction_torque"] = _spec(
+        "N m", f"main{_j}_friction_torque_Nm", 1.0, f"main {_j} friction torque"
+    )
 
 EXPORT_NAMES: dict[str, str] = {spec.export_name: key for key, spec in SERIES.items()}
 
@@ -93,6 +136,7 @@ class Result:
     """Components asked for that this solver version does not have yet."""
     pressure_info: Mapping[str, float] = field(default_factory=dict)
     convergence: Mapping[str, float] = field(default_factory=dict)
+    component_results: Mapping[str, ComponentResult] = field(default_factory=dict)
 
     def export_series(self, fields: list[str] | None = None) -> dict[str, list[float]]:
         """Columnar series in the exported units, ``crank_deg`` first."""
@@ -108,11 +152,19 @@ class Result:
         """The summary in the API's shape and units (``shared/API.md``)."""
         g = self.geometry
         side = np.asarray(self.series["side_force"])
+        power = {name: cr.power_loss for name, cr in self.component_results.items()}
+        fmep = {
+            name: cr.friction_work / g.displacement * 1e-3
+            for name, cr in self.component_results.items()
+        }
+        if power:
+            power["total"] = sum(power.values())
+            fmep["total"] = sum(fmep.values())
         bearings: dict[str, Any] = {
             name: {"max_load_kN": b.max_load * 1e-3, "mean_load_kN": b.mean_load * 1e-3}
             for name, b in self.bearings.items()
         }
-        return {
+        summary: dict[str, Any] = {
             "geometry": {
                 "rod_length_mm": g.rod_length * 1e3,
                 "crank_radius_mm": g.crank_radius * 1e3,
@@ -131,10 +183,22 @@ class Result:
             },
             "bearings": bearings,
             # per component once solved; an unsolved component is absent, never zero
-            "power_loss_W": {},
-            "fmep_kPa": {},
+            "power_loss_W": power,
+            "fmep_kPa": fmep,
             "pressure": dict(self.pressure_info),
             "components": list(self.components),
             "components_unavailable": list(self.components_unavailable),
             "convergence": dict(self.convergence),
         }
+        for name, cr in self.component_results.items():
+            _deep_merge(summary, dict(cr.extras))
+            summary["convergence"][name] = dict(cr.convergence)
+        return summary
+
+
+def _deep_merge(into: dict[str, Any], extra: Mapping[str, Any]) -> None:
+    for key, value in extra.items():
+        if isinstance(value, Mapping) and isinstance(into.get(key), dict):
+            _deep_merge(into[key], value)
+        else:
+            into[key] = value

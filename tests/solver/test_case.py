@@ -75,3 +75,10 @@ def test_progress_is_reported_up_to_one():
     run_case(full_load_case(0.0), progress=seen.append)
     assert seen[-1] == 1.0
     assert np.all(np.diff(seen) >= 0)
+
+
+def test_the_built_components_are_the_registered_solvers():
+    from solver.case import COMPONENT_SOLVERS
+    from solver.params import BUILT_COMPONENTS
+
+    assert tuple(COMPONENT_SOLVERS) == BUILT_COMPONENTS

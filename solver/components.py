@@ -1,0 +1,80 @@
+"""The contract between the crank-train solve and the lubricated components.
+
+``run_case`` solves the crank train first and hands every component the same
+:class:`CrankTrainState`. A component (skirt, rings, bearings) is a pure function
+``solve(state, params, numerics) -> ComponentResult``; ``run_case`` collects the
+results, so a component never touches another's state or the result export.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from solver.dynamics import CylinderForces, MainBearingLoads
+from solver.kinematics import CrankGeometry, Kinematics
+from solver.params import Engine
+
+
+@dataclass(frozen=True)
+class CrankTrainState:
+    """Everything the crank train gives the components, over one cycle of cylinder 1.
+
+    crank_deg : the case's crank angles [deg], 0 up to 720, firing TDC near 360
+    geom : crank geometry after the offset adjustment
+    kin : kinematics at ``crank_deg`` (``kin.theta`` in rad, ``kin.omega`` in rad/s)
+    pressure : cylinder pressure [Pa], absolute
+    crankcase_pressure : [Pa]
+    forces : cylinder 1's forces without skirt friction (side force, rod force, pin
+        loads, con-rod load in the rod frame)
+    mains : the main-bearing loads of the whole crankshaft
+    engine : the engine, for component parameters
+    """
+
+    crank_deg: np.ndarray
+    geom: CrankGeometry
+    kin: Kinematics
+    pressure: np.ndarray
+    crankcase_pressure: float
+    forces: CylinderForces
+    mains: MainBearingLoads
+    engine: Engine
+
+    @property
+    def step(self) -> float:
+        """Crank step [rad]."""
+        return float(self.kin.theta[1] - self.kin.theta[0])
+
+    @property
+    def cycle_time(self) -> float:
+        """Duration of one 720 deg cycle [s]."""
+        return 4.0 * np.pi / self.kin.omega
+
+
+@dataclass(frozen=True)
+class ComponentResult:
+    """What one lubricated component returns.
+
+    name : "skirt", "rings" or "bearings"
+    series : SI arrays over ``crank_deg``, keyed by the names of
+        :data:`solver.result.SERIES`
+    power_loss : cycle-mean friction power [W] (one cylinder for the skirt, the rings
+        and the con-rod bearing; see :mod:`solver.result` for the bearings' sum)
+    friction_work : friction work per cycle [J]; FMEP is this over the displacement
+    extras : component summary fields already in the API's units and names
+        (``slap_energy_J``, ``blowby_l_min``, per-bearing fields, ...)
+    convergence : ``cycles`` taken, final ``residual`` and anything else worth reporting
+    """
+
+    name: str
+    series: Mapping[str, np.ndarray]
+    power_loss: float
+    friction_work: float
+    extras: Mapping[str, object] = field(default_factory=dict)
+    convergence: Mapping[str, float] = field(default_factory=dict)
+
+
+class ConvergenceError(RuntimeError):
+    """A component's iteration did not converge: says which, where and how far."""
