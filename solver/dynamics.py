@@ -110,7 +110,7 @@ class MainBearingLoads:
 
     @property
     def magnitude(self) -> np.ndarray:
-        return np.hypot(self.x, self.y)
+        return np.asarray(np.hypot(self.x, self.y))
 
 
 def main_bearing_loads(

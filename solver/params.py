@@ -225,10 +225,16 @@ class OperatingPoint:
         return self.speed * 30.0 / math.pi
 
 
+BearingMethod = Literal["fd", "mobility"]
+
+
 @dataclass(frozen=True)
 class Options:
+    """Numerics of a case: crank step [deg], components to solve, bearing method."""
+
     crank_step_deg: float = 1.0
     components: tuple[Component, ...] = BUILT_COMPONENTS
+    bearing_method: BearingMethod = "fd"
 
 
 @dataclass(frozen=True)

@@ -50,7 +50,9 @@ SERIES: dict[str, SeriesSpec] = {
     "conrod_load_y": _spec("N", "conrod_load_y_N", 1.0, "big-end load along the rod"),
     "conrod_load": _spec("N", "conrod_load_N", 1.0, "big-end load magnitude"),
 }
-for _j in range(1, 6):
+MAX_MAINS = 13
+"""Main bearings named in the series table: an in-line engine of up to 12 cylinders."""
+for _j in range(1, MAX_MAINS + 1):
     SERIES[f"main{_j}_load_x"] = _spec("N", f"main{_j}_load_x_N", 1.0, f"main {_j} load, x")
     SERIES[f"main{_j}_load_y"] = _spec("N", f"main{_j}_load_y_N", 1.0, f"main {_j} load, y")
     SERIES[f"main{_j}_load"] = _spec("N", f"main{_j}_load_N", 1.0, f"main {_j} load magnitude")
@@ -89,7 +91,7 @@ for _i in range(1, 4):
     SERIES[f"ring{_i}_min_film"] = _spec("m", f"ring{_i}_min_film_um", 1e6, f"ring {_i} film")
     SERIES[f"ring{_i}_friction"] = _spec("N", f"ring{_i}_friction_N", 1.0, f"ring {_i} friction")
     SERIES[f"ring{_i}_power"] = _spec("W", f"ring{_i}_power_W", 1.0, f"ring {_i} power")
-for _j in range(1, 6):
+for _j in range(1, MAX_MAINS + 1):
     SERIES[f"main{_j}_eccentricity"] = _spec("-", f"main{_j}_eccentricity", 1.0, "ratio")
     SERIES[f"main{_j}_min_film"] = _spec("m", f"main{_j}_min_film_um", 1e6, "least film")
     SERIES[f"main{_j}_friction_torque"] = _spec(

@@ -1,0 +1,204 @@
+"""RFC 9457 problem details for every error, and the handlers that produce them.
+
+A 422 carries pydantic's error list in ``errors`` (``loc`` is the path of the bad
+field, ``msg`` names the value and the limit); ``detail`` says the same in a line.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Sequence
+from http import HTTPStatus
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from api.jobs import CaseFinished, CaseNotDone, CaseNotFound, QueueFull
+from api.schemas import Problem, describe_input_error
+from solver import InputError
+
+log = logging.getLogger("desaxe.api")
+
+PROBLEM_JSON = "application/problem+json"
+MAX_ERRORS = 50
+"""A 20000-point trace of NaN is one mistake, not 20000 entries."""
+RETRY_AFTER_FULL_S = 5
+
+
+def problem(
+    status: int,
+    detail: str,
+    *,
+    kind: str | None = None,
+    errors: list[dict[str, Any]] | None = None,
+    headers: dict[str, str] | None = None,
+    instance: str | None = None,
+) -> JSONResponse:
+    """A problem+json response; ``kind`` names the problem type under ``/problems/``."""
+    body = Problem(
+        type=f"/problems/{kind}" if kind else "about:blank",
+        title=HTTPStatus(status).phrase,
+        status=status,
+        detail=detail,
+        instance=instance,
+        errors=errors,
+    )
+    return JSONResponse(
+        body.model_dump(mode="json", exclude_none=True),
+        status_code=status,
+        headers=headers,
+        media_type=PROBLEM_JSON,
+    )
+
+
+def _jsonable(value: Any) -> Any:
+    try:
+        json.dumps(value, allow_nan=False)
+    except (TypeError, ValueError):
+        return str(value)
+    return value
+
+
+def clean_errors(errors: Sequence[Any]) -> list[dict[str, Any]]:
+    """Pydantic's errors made JSON-safe: no URLs, no exception objects, no huge inputs."""
+    out = []
+    for err in list(errors)[:MAX_ERRORS]:
+        item: dict[str, Any] = {
+            "type": err.get("type"),
+            "loc": list(err.get("loc", ())),
+            "msg": err.get("msg"),
+        }
+        value = _jsonable(err.get("input"))
+        if len(json.dumps(value)) <= 200:
+            item["input"] = value
+        if err.get("ctx"):
+            item["ctx"] = {k: _jsonable(v) for k, v in err["ctx"].items()}
+        out.append(item)
+    return out
+
+
+def _line(error: dict[str, Any]) -> str:
+    where = ".".join(str(p) for p in error["loc"])
+    msg = str(error["msg"])
+    value = error.get("input")
+    if isinstance(value, (int, float, str)) and " = " not in msg:
+        msg += f" (got {value!r})"
+    return f"{where}: {msg}"
+
+
+def _summary(errors: list[dict[str, Any]], total: int) -> str:
+    lines = [_line(e) for e in errors[:5]]
+    more = total - len(lines)
+    return "; ".join(lines) + (f"; and {more} more" if more > 0 else "")
+
+
+async def _validation(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, RequestValidationError)
+    raw = exc.errors()
+    errors = clean_errors(raw)
+    return problem(422, _summary(errors, len(raw)), kind="validation-error", errors=errors)
+
+
+async def _input_error(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, InputError)
+    loc, msg, value = describe_input_error(exc)
+    errors = [{"type": "input_limit", "loc": ["body", *loc], "msg": msg, "input": _jsonable(value)}]
+    return problem(422, _summary(errors, 1), kind="validation-error", errors=errors)
+
+
+async def _http(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, StarletteHTTPException)
+    headers = dict(exc.headers) if exc.headers else None
+    return problem(exc.status_code, str(exc.detail), headers=headers)
+
+
+async def _not_found(request: Request, exc: Exception) -> JSONResponse:
+    return problem(404, f"no case with id {exc}", kind="not-found", instance=request.url.path)
+
+
+async def _not_done(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, CaseNotDone)
+    return problem(
+        409,
+        f"{exc}; poll GET /v1/cases/{{id}} until its status is done",
+        kind="not-done",
+        headers={"Retry-After": "1"},
+        instance=request.url.path,
+    )
+
+
+async def _finished(request: Request, exc: Exception) -> JSONResponse:
+    return problem(
+        409,
+        f"{exc}; only queued or running cases can be cancelled",
+        kind="already-finished",
+        instance=request.url.path,
+    )
+
+
+async def _queue_full(request: Request, exc: Exception) -> JSONResponse:
+    return problem(
+        503,
+        f"the solve queue is full ({exc}); try again later",
+        kind="queue-full",
+        headers={"Retry-After": str(RETRY_AFTER_FULL_S)},
+    )
+
+
+async def _unexpected(request: Request, exc: Exception) -> JSONResponse:
+    log.exception("unhandled error on %s %s", request.method, request.url.path)
+    return problem(500, f"internal error: {type(exc).__name__}", kind="internal-error")
+
+
+def install(app: FastAPI) -> None:
+    """Register every handler on ``app``."""
+    app.add_exception_handler(RequestValidationError, _validation)
+    app.add_exception_handler(InputError, _input_error)
+    app.add_exception_handler(StarletteHTTPException, _http)
+    app.add_exception_handler(CaseNotFound, _not_found)
+    app.add_exception_handler(CaseNotDone, _not_done)
+    app.add_exception_handler(CaseFinished, _finished)
+    app.add_exception_handler(QueueFull, _queue_full)
+    app.add_exception_handler(Exception, _unexpected)
+
+
+class BodySizeLimit:
+    """413 for a request body over ``max_bytes``, declared or streamed."""
+
+    def __init__(self, app: ASGIApp, max_bytes: int) -> None:
+        self.app = app
+        self.max_bytes = max_bytes
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        declared = dict(scope.get("headers", ())).get(b"content-length")
+        if declared is not None and declared.isdigit() and int(declared) > self.max_bytes:
+            await self._reject(send)
+            return
+        seen = 0
+
+        async def limited() -> Message:
+            nonlocal seen
+            message = await receive()
+            if message["type"] == "http.request":
+                seen += len(message.get("body", b""))
+                if seen > self.max_bytes:
+                    raise StarletteHTTPException(413, self._detail())
+            return message
+
+        await self.app(scope, limited, send)
+
+    def _detail(self) -> str:
+        return f"the request body is over the limit of {self.max_bytes} bytes"
+
+    async def _reject(self, send: Send) -> None:
+        response = problem(413, self._detail(), kind="too-large")
+        await send({"type": "http.response.start", "status": 413, "headers": response.raw_headers})
+        await send({"type": "http.response.body", "body": response.body})

@@ -1,0 +1,513 @@
+"""Jobs: the executor interface, the local process pool, and the ``JobManager``.
+
+Lifecycle of a case id (the hash of its resolved request)::
+
+    POST -> JobManager.submit
+            done and intact in the DB ........ cache hit
+            in flight in this process ........ the same job (coalesced)
+            otherwise (new, failed, cancelled,  insert/reset the Job row as queued
+            corrupt) ......................... under a new attempt token, submit
+    worker  -> "started", progress ........... events queue -> drainer thread -> DB
+    future  -> result ........................ _watch task -> DB (result + done, one tx)
+            -> SolveError / crash / timeout .. _watch task -> DB (failed, error text)
+    DELETE  -> cancelled; a late result is discarded (its attempt is no longer active)
+
+The API process is the only writer: workers are pure functions (``api.worker``)
+whose results come back through their futures and whose events come back through a
+``multiprocessing`` Manager queue. The executor sits behind :class:`Executor`, so a
+Dask cluster can replace :class:`LocalExecutor` without touching the routes.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import logging
+import multiprocessing
+import os
+import signal
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass, field
+from datetime import UTC, datetime
+from multiprocessing.managers import SyncManager
+from typing import Any, Protocol
+
+from api import worker
+from api.schemas import CaseCreate
+from api.worker import SolveError, SolveFn, SolveOutput, WorkerEvent
+from db.store import CaseRecord, Store
+from solver import SOLVER_VERSION
+
+log = logging.getLogger("desaxe.jobs")
+
+EventHandler = Callable[[WorkerEvent], None]
+
+
+class Executor(Protocol):
+    """Where solves run. ``submit`` returns a future of ``(summary, series)``."""
+
+    @property
+    def workers(self) -> int: ...
+
+    def start(self, on_event: EventHandler) -> None:
+        """Start the workers; ``on_event`` receives their events (in any thread)."""
+
+    def submit(
+        self, job_id: str, attempt: str, request: dict[str, Any]
+    ) -> concurrent.futures.Future[SolveOutput]: ...
+
+    def abort(self, job_id: str, attempt: str) -> None:
+        """Stop a solve that overran its time limit, by force if need be."""
+
+    def shutdown(self) -> None: ...
+
+
+def _ignore_sigint() -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+class LocalExecutor:
+    """A ``ProcessPoolExecutor`` of spawned, pre-warmed solver processes.
+
+    A crashed worker breaks the pool: its futures fail with ``BrokenProcessPool``
+    (the manager fails those jobs) and the pool is rebuilt for the next ones.
+    """
+
+    def __init__(
+        self,
+        workers: int,
+        timeout_s: float,
+        solve_fn: SolveFn = worker.solve,
+        warm: bool = True,
+    ) -> None:
+        self._workers = workers
+        self._timeout_s = timeout_s
+        self._solve_fn = solve_fn
+        self._warm = warm
+        self._ctx = multiprocessing.get_context("spawn")
+        self._lock = threading.Lock()
+        self._pool: concurrent.futures.ProcessPoolExecutor | None = None
+        self._manager: SyncManager | None = None
+        self._events: Any = None
+        self._drainer: threading.Thread | None = None
+        self._pids: dict[tuple[str, str], int] = {}
+        self.restarts = 0
+
+    @property
+    def workers(self) -> int:
+        return self._workers
+
+    def start(self, on_event: EventHandler) -> None:
+        self._manager = SyncManager(ctx=self._ctx)
+        self._manager.start(_ignore_sigint)
+        self._events = self._manager.Queue()
+        self._drainer = threading.Thread(
+            target=self._drain, args=(on_event,), name="desaxe-events", daemon=True
+        )
+        self._drainer.start()
+        with self._lock:
+            self._pool = self._new_pool()
+
+    def _new_pool(self) -> concurrent.futures.ProcessPoolExecutor:
+        pool = concurrent.futures.ProcessPoolExecutor(
+            max_workers=self._workers,
+            mp_context=self._ctx,
+            initializer=worker.init_worker,
+            initargs=(self._events, self._timeout_s, self._warm),
+        )
+        for _ in range(self._workers):  # spawn every process now, so they warm up now
+            pool.submit(worker.ping)
+        return pool
+
+    def _current(self) -> concurrent.futures.ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is None:
+                raise RuntimeError("the executor is not running")
+            return self._pool
+
+    def submit(
+        self, job_id: str, attempt: str, request: dict[str, Any]
+    ) -> concurrent.futures.Future[SolveOutput]:
+        pool = self._current()
+        try:
+            fut = pool.submit(worker.run, job_id, attempt, request, self._solve_fn)
+        except BrokenProcessPool:
+            pool = self._rebuild(pool)
+            fut = pool.submit(worker.run, job_id, attempt, request, self._solve_fn)
+        fut.add_done_callback(lambda f: self._on_done(f, pool, job_id, attempt))
+        return fut
+
+    def _on_done(
+        self,
+        fut: concurrent.futures.Future[SolveOutput],
+        pool: concurrent.futures.ProcessPoolExecutor,
+        job_id: str,
+        attempt: str,
+    ) -> None:
+        self._pids.pop((job_id, attempt), None)
+        if not fut.cancelled() and isinstance(fut.exception(), BrokenProcessPool):
+            # not from this thread: the pool's own manager thread runs this callback
+            threading.Thread(target=self._rebuild_quietly, args=(pool,), daemon=True).start()
+
+    def _rebuild(
+        self, broken: concurrent.futures.ProcessPoolExecutor
+    ) -> concurrent.futures.ProcessPoolExecutor:
+        with self._lock:
+            if self._pool is broken:
+                log.warning("a solver process died; rebuilding the worker pool")
+                broken.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()
+                self.restarts += 1
+            if self._pool is None:
+                raise RuntimeError("the executor is shut down")
+            return self._pool
+
+    def _rebuild_quietly(self, broken: concurrent.futures.ProcessPoolExecutor) -> None:
+        try:
+            self._rebuild(broken)
+        except RuntimeError:  # shut down meanwhile
+            pass
+
+    def abort(self, job_id: str, attempt: str) -> None:
+        pid = self._pids.get((job_id, attempt))
+        with self._lock:
+            ours = {p.pid for p in getattr(self._pool, "_processes", {}).values()}
+        if pid is not None and pid in ours:
+            log.warning("killing solver process %d: case %s overran its time limit", pid, job_id)
+            os.kill(pid, signal.SIGKILL)
+
+    def _drain(self, on_event: EventHandler) -> None:
+        while True:
+            try:
+                event = self._events.get()
+            except (EOFError, OSError):
+                return
+            if event is None:
+                return
+            if event.kind == "started":
+                self._pids[(event.job_id, event.attempt)] = event.pid
+            try:
+                on_event(event)
+            except Exception:
+                log.exception("could not record worker event %r", event)
+
+    def shutdown(self) -> None:
+        with self._lock:
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            processes = list(getattr(pool, "_processes", {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for p in processes:
+                if p.is_alive():
+                    p.terminate()
+            for p in processes:
+                p.join(timeout=10)
+        if self._events is not None:
+            try:
+                self._events.put(None)
+            except (EOFError, OSError):
+                pass
+        if self._drainer is not None:
+            self._drainer.join(timeout=10)
+        if self._manager is not None:
+            self._manager.shutdown()
+
+
+# ---------------------------------------------------------------------------
+
+
+class QueueFull(Exception):
+    """More cases queued or running than ``DESAXE_MAX_QUEUE``."""
+
+
+class CaseNotFound(Exception):
+    pass
+
+
+class CaseNotDone(Exception):
+    def __init__(self, status: str, detail: str = "") -> None:
+        self.status = status
+        super().__init__(detail or f"the case is {status}, not done")
+
+
+class CaseFinished(Exception):
+    def __init__(self, status: str) -> None:
+        self.status = status
+        super().__init__(f"the case is already {status}")
+
+
+@dataclass(frozen=True)
+class Submission:
+    record: CaseRecord
+    hit: bool = False
+    coalesced: bool = False
+
+
+@dataclass(eq=False)
+class _InFlight:
+    job_id: str
+    attempt: str
+    cfuture: concurrent.futures.Future[SolveOutput]
+    future: asyncio.Future[SolveOutput]
+    started: asyncio.Event = field(default_factory=asyncio.Event)
+    finished: asyncio.Event = field(default_factory=asyncio.Event)
+    cancelled: bool = False
+    task: asyncio.Task[None] | None = None
+
+
+@dataclass(frozen=True)
+class _Done:
+    output: SolveOutput
+
+
+@dataclass(frozen=True)
+class _Failed:
+    error: str
+
+
+PROGRESS_INTERVAL_S = 0.2
+"""Progress is written at most this often per job."""
+
+
+class JobManager:
+    """Owns the in-flight jobs of this API process; the only writer of the job store."""
+
+    def __init__(
+        self, store: Store, executor: Executor, *, timeout_s: float, max_queue: int
+    ) -> None:
+        self._store = store
+        self._executor = executor
+        self._timeout_s = timeout_s
+        self._hard_timeout_s = timeout_s + max(1.0, 0.1 * timeout_s)
+        self._max_queue = max_queue
+        self._lock = asyncio.Lock()
+        self._inflight: dict[str, _InFlight] = {}
+        self._last_progress: dict[tuple[str, str], float] = {}
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self.solves = 0
+        """Solves submitted to the executor since start (coalesced requests count once)."""
+
+    @property
+    def workers(self) -> int:
+        return self._executor.workers
+
+    @property
+    def queued(self) -> int:
+        return sum(not e.started.is_set() for e in self._inflight.values())
+
+    @property
+    def running(self) -> int:
+        return sum(e.started.is_set() for e in self._inflight.values())
+
+    async def start(self) -> None:
+        self._loop = asyncio.get_running_loop()
+        n = await asyncio.to_thread(
+            self._store.fail_orphans,
+            "interrupted: the service stopped before this case finished; submit it again",
+        )
+        if n:
+            log.warning("%d cases left unfinished by an earlier run marked failed", n)
+        await asyncio.to_thread(self._executor.start, self._on_event)
+
+    async def stop(self) -> None:
+        entries = list(self._inflight.values())
+        for e in entries:
+            if e.task is not None:
+                e.task.cancel()
+        await asyncio.gather(*(e.task for e in entries if e.task), return_exceptions=True)
+        for e in entries:
+            await asyncio.to_thread(
+                self._store.fail_job,
+                e.job_id,
+                e.attempt,
+                "interrupted: the service shut down before this case finished; submit it again",
+            )
+        self._inflight.clear()
+        await asyncio.to_thread(self._executor.shutdown)
+
+    # ---------------------------------------------------------------- reads
+
+    async def get(self, job_id: str) -> CaseRecord:
+        record = await asyncio.to_thread(self._store.get_case, job_id)
+        if record is None:
+            raise CaseNotFound(job_id)
+        return record
+
+    async def wait(self, job_id: str, timeout_s: float) -> CaseRecord:
+        """The case once finished, or as it stands after ``timeout_s``."""
+        entry = self._inflight.get(job_id)
+        if entry is not None and timeout_s > 0:
+            try:
+                await asyncio.wait_for(entry.finished.wait(), timeout_s)
+            except TimeoutError:
+                pass
+        return await self.get(job_id)
+
+    async def series(self, job_id: str) -> bytes:
+        """The stored series as JSON text; a corrupt blob is a miss and is solved again."""
+        record = await self.get(job_id)
+        if record.job.status != "done":
+            raise CaseNotDone(record.job.status)
+        text = await asyncio.to_thread(self._store.get_series, job_id)
+        if text is not None:
+            return text
+        async with self._lock:
+            if job_id not in self._inflight:
+                await self._enqueue(job_id, record.job.request)
+        raise CaseNotDone("queued", "the stored result failed its checksum; solving it again")
+
+    # --------------------------------------------------------------- writes
+
+    async def submit(self, case: CaseCreate) -> Submission:
+        """A cache hit, the job already in flight, or a new (or re-queued) job."""
+        # hashing a 20000-point trace takes a few ms: not on the event loop
+        job_id, request = await asyncio.to_thread(
+            lambda: (case.case_id(), case.model_dump(mode="json"))
+        )
+        if job_id not in self._inflight:  # cache hits need no lock
+            hit = await self._cached(job_id)
+            if hit is not None:
+                return Submission(hit, hit=True)
+        async with self._lock:
+            if job_id in self._inflight:
+                return Submission(await self.get(job_id), coalesced=True)
+            hit = await self._cached(job_id)
+            if hit is not None:
+                return Submission(hit, hit=True)
+            return Submission(await self._enqueue(job_id, request))
+
+    async def _cached(self, job_id: str) -> CaseRecord | None:
+        record = await asyncio.to_thread(self._store.get_case, job_id)
+        if record is None or record.job.status != "done":
+            return None
+        intact = await asyncio.to_thread(self._store.result_intact, job_id)
+        return record if intact else None
+
+    async def _enqueue(self, job_id: str, request: dict[str, Any]) -> CaseRecord:
+        """Queue a job and hand it to the executor; the caller holds the lock."""
+        if len(self._inflight) >= self._max_queue:
+            raise QueueFull(f"{len(self._inflight)} cases are queued or running")
+        attempt = uuid.uuid4().hex
+        job = await asyncio.to_thread(
+            self._store.queue_job, job_id, request, SOLVER_VERSION, attempt
+        )
+        try:
+            cfuture = self._executor.submit(job_id, attempt, request)
+        except Exception as exc:
+            log.exception("could not submit case %s", job_id)
+            await asyncio.to_thread(
+                self._store.fail_job, job_id, attempt, f"could not start the solve: {exc}"
+            )
+            return await self.get(job_id)
+        self.solves += 1
+        future = asyncio.wrap_future(cfuture)
+        future.add_done_callback(_retrieve)
+        entry = _InFlight(job_id, attempt, cfuture, future)
+        self._inflight[job_id] = entry
+        entry.task = asyncio.create_task(self._watch(entry), name=f"watch-{job_id}")
+        return CaseRecord(job, None)
+
+    async def cancel(self, job_id: str) -> CaseRecord:
+        """Cancel a queued or running case; its result, if it comes, is discarded."""
+        async with self._lock:
+            record = await self.get(job_id)
+            if record.job.status in ("done", "failed"):
+                raise CaseFinished(record.job.status)
+            entry = self._inflight.pop(job_id, None)
+            if entry is not None:
+                entry.cancelled = True
+                entry.cfuture.cancel()  # succeeds only while it waits in the pool's queue
+                entry.finished.set()
+            await asyncio.to_thread(self._store.cancel_job, job_id)
+            return await self.get(job_id)
+
+    # ----------------------------------------------------------- completion
+
+    async def _watch(self, e: _InFlight) -> None:
+        try:
+            outcome = await self._outcome(e)
+            if isinstance(outcome, _Done):
+                summary, series = outcome.output
+                try:
+                    await asyncio.to_thread(
+                        self._store.finish_job, e.job_id, e.attempt, summary, series
+                    )
+                except ValueError as exc:
+                    await asyncio.to_thread(
+                        self._store.fail_job,
+                        e.job_id,
+                        e.attempt,
+                        f"the solver returned a non-finite number ({exc}); result refused",
+                    )
+            elif isinstance(outcome, _Failed):
+                await asyncio.to_thread(self._store.fail_job, e.job_id, e.attempt, outcome.error)
+        except asyncio.CancelledError:
+            raise
+        except Exception:
+            log.exception("could not record the outcome of case %s", e.job_id)
+        finally:
+            self._last_progress.pop((e.job_id, e.attempt), None)
+            if self._inflight.get(e.job_id) is e:
+                del self._inflight[e.job_id]
+            e.finished.set()
+
+    async def _outcome(self, e: _InFlight) -> _Done | _Failed | None:
+        fut = e.future
+        if not e.started.is_set():
+            started: asyncio.Future[Any] = asyncio.ensure_future(e.started.wait())
+            waiters: set[asyncio.Future[Any]] = {fut, started}
+            try:
+                await asyncio.wait(waiters, return_when=asyncio.FIRST_COMPLETED)
+            finally:
+                started.cancel()
+        if not fut.done():  # the clock runs from the start of the solve, not the queue
+            await asyncio.wait({fut}, timeout=self._hard_timeout_s)
+        if not fut.done():
+            self._executor.abort(e.job_id, e.attempt)
+            return _Failed(f"timed out after {self._timeout_s:g} s")
+        if e.cancelled or fut.cancelled():
+            return None
+        exc = fut.exception()
+        if exc is None:
+            return _Done(fut.result())
+        if isinstance(exc, SolveError):
+            return _Failed(str(exc))
+        if isinstance(exc, BrokenProcessPool):
+            return _Failed(
+                f"a solver process died while this case was in the pool ({exc}); "
+                "the pool was restarted: submit the case again to retry"
+            )
+        return _Failed(f"{type(exc).__name__}: {exc}")
+
+    def _on_event(self, event: WorkerEvent) -> None:
+        """Worker events, in the executor's drainer thread: write them, wake the watcher."""
+        key = (event.job_id, event.attempt)
+        if event.kind == "started":
+            self._store.mark_running(
+                event.job_id, event.attempt, datetime.fromtimestamp(event.at, UTC)
+            )
+            if self._loop is not None:
+                try:
+                    self._loop.call_soon_threadsafe(self._mark_started, key)
+                except RuntimeError:  # the loop is closing
+                    pass
+        elif event.kind == "progress":
+            now = time.monotonic()
+            if now - self._last_progress.get(key, 0.0) >= PROGRESS_INTERVAL_S:
+                self._last_progress[key] = now
+                self._store.set_progress(event.job_id, event.attempt, event.value)
+
+    def _mark_started(self, key: tuple[str, str]) -> None:
+        entry = self._inflight.get(key[0])
+        if entry is not None and entry.attempt == key[1]:
+            entry.started.set()
+
+
+def _retrieve(fut: asyncio.Future[Any]) -> None:
+    """Mark a future's exception as seen (the watcher may have stopped waiting)."""
+    if not fut.cancelled():
+        fut.exception()

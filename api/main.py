@@ -1,0 +1,72 @@
+"""The app factory: ``create_app`` builds settings, store and routes; the lifespan owns
+the worker pool and the job manager. Run with
+``uvicorn --factory api.main:create_app`` or ``desaxe serve``."""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import AsyncIterator, Callable
+from contextlib import asynccontextmanager
+
+from fastapi import FastAPI
+
+from api import __version__, errors
+from api.jobs import Executor, JobManager, LocalExecutor
+from api.routes import cases, health, presets
+from api.settings import Settings
+from db.store import Store
+
+ExecutorFactory = Callable[[Settings], Executor]
+
+DESCRIPTION = """Crank-train loads (and, as the solver grows, skirt, ring and bearing
+friction) of an engine with a crankshaft offset, after Cho, Kim, Oh & Han (2003).
+
+Submit a case with `POST /v1/cases`, follow `Location`, fetch the time series from
+`/v1/cases/{id}/series`. Equal requests share one id and one solve. Engineering units
+throughout, the unit in every field name."""
+
+
+def local_executor(settings: Settings) -> Executor:
+    return LocalExecutor(workers=settings.workers, timeout_s=settings.solve_timeout_s)
+
+
+def create_app(
+    settings: Settings | None = None, *, executor_factory: ExecutorFactory | None = None
+) -> FastAPI:
+    """The desaxe app; settings from the environment unless given."""
+    settings = settings or Settings()
+    store = Store(settings.database_url)
+    make_executor = executor_factory or local_executor
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        await asyncio.to_thread(store.create_all)
+        manager = JobManager(
+            store,
+            make_executor(settings),
+            timeout_s=settings.solve_timeout_s,
+            max_queue=settings.max_queue,
+        )
+        await manager.start()
+        app.state.manager = manager
+        try:
+            yield
+        finally:
+            await manager.stop()
+            store.dispose()
+
+    app = FastAPI(
+        title="desaxe",
+        version=__version__,
+        summary="Engine crank-train loads and friction with a crankshaft offset",
+        description=DESCRIPTION,
+        lifespan=lifespan,
+    )
+    app.state.settings = settings
+    app.state.store = store
+    errors.install(app)
+    app.add_middleware(errors.BodySizeLimit, max_bytes=settings.max_body_bytes)
+    app.include_router(cases.router)
+    app.include_router(presets.router)
+    app.include_router(health.router)
+    return app

@@ -1,0 +1,203 @@
+"""``/v1/cases``: submit a case, follow it, fetch its series, cancel it."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from typing import Annotated, Any, Literal
+
+from fastapi import APIRouter, Body, Path, Query, Response
+from fastapi.exceptions import RequestValidationError
+from fastapi.openapi.models import Example
+from fastapi.responses import JSONResponse
+
+from api.routes import ManagerDep, problem_responses
+from api.schemas import DEFAULT_ENGINE, TERMINAL, CaseCreate, CasePublic, example_trace
+from db.store import CaseRecord
+from solver.result import EXPORT_NAMES
+
+router = APIRouter(prefix="/v1/cases", tags=["cases"])
+
+RETRY_AFTER_S = "1"
+
+_OP = {"speed_rpm": 2000, "load": "full"}
+EXAMPLES: dict[str, Example] = {
+    "preset": Example(
+        summary="The paper's engine at full load, 12 mm offset",
+        value={
+            "engine": DEFAULT_ENGINE,
+            "operating_point": _OP,
+            "crank_offset_mm": 12,
+            "options": {
+                "crank_step_deg": 1,
+                "components": ["skirt", "rings", "bearings"],
+                "bearing_method": "fd",
+            },
+        },
+    ),
+    "override": Example(
+        summary="A preset with a longer rod, part load",
+        value={
+            "engine": {"preset": DEFAULT_ENGINE, "crank_train": {"rod_length_mm": 140}},
+            "operating_point": {"speed_rpm": 3000, "load": "part"},
+            "crank_offset_mm": 9,
+            "options": {"components": []},
+        },
+    ),
+    "peak": Example(
+        summary="A peak-pressure target with a later burn",
+        value={
+            "engine": DEFAULT_ENGINE,
+            "operating_point": {
+                "speed_rpm": 2000,
+                "load": {"peak_bar": 55, "peak_deg_atdc": 14},
+                "combustion": {"duration_deg": 55},
+            },
+            "crank_offset_mm": 12,
+        },
+    ),
+    "trace": Example(
+        summary="A measured pressure trace (firing TDC at 360 deg)",
+        value={
+            "engine": DEFAULT_ENGINE,
+            "operating_point": {"speed_rpm": 2000, "load": {"trace": example_trace()}},
+            "crank_offset_mm": 0,
+        },
+    ),
+}
+
+CaseBody = Annotated[CaseCreate, Body(openapi_examples=EXAMPLES)]
+CaseId = Annotated[str, Path(max_length=64, description="The case id from POST /v1/cases")]
+WaitQuery = Annotated[
+    float, Query(ge=0, le=60, description="Block up to this long for the result [s]")
+]
+FieldsQuery = Annotated[
+    str | None,
+    Query(
+        description="Comma-separated series names; crank_deg always comes first",
+        examples=["side_force_N,rod_force_N,conrod_load_N"],
+    ),
+]
+FormatQuery = Annotated[Literal["json", "csv"], Query(alias="format")]
+
+
+def _public(record: CaseRecord) -> CasePublic:
+    job = record.job
+    return CasePublic(
+        id=job.id,
+        status=job.status,  # type: ignore[arg-type]
+        progress=job.progress,
+        created_at=job.created_at,
+        started_at=job.started_at,
+        finished_at=job.finished_at,
+        error=job.error,
+        request=job.request,
+        summary=record.summary,
+    )
+
+
+@router.post(
+    "",
+    status_code=202,
+    responses={
+        200: {"model": CasePublic, "description": "Cache hit, or finished within `wait`"},
+        202: {"description": "Accepted: poll the `Location`"},
+        **problem_responses(413, 422, 503),
+    },
+)
+async def create_case(
+    case: CaseBody, manager: ManagerDep, response: Response, wait: WaitQuery = 0.0
+) -> CasePublic:
+    """Submit a case: a cached one answers 200 at once, `?wait=S` blocks up to S seconds."""
+    submission = await manager.submit(case)
+    record = submission.record
+    response.headers["Location"] = f"/v1/cases/{record.job.id}"
+    response.headers["X-Cache"] = "hit" if submission.hit else "miss"
+    if not submission.hit and wait > 0 and record.job.status not in TERMINAL:
+        record = await manager.wait(record.job.id, wait)
+    if record.job.status in TERMINAL:
+        response.status_code = 200
+    else:
+        response.headers["Retry-After"] = RETRY_AFTER_S
+    return _public(record)
+
+
+@router.get("/{case_id}", responses=problem_responses(404, 422))
+async def get_case(case_id: CaseId, manager: ManagerDep) -> CasePublic:
+    """A case's status and progress, and its summary once done."""
+    return _public(await manager.get(case_id))
+
+
+@router.delete("/{case_id}", responses=problem_responses(404, 409, 422))
+async def cancel_case(case_id: CaseId, manager: ManagerDep) -> CasePublic:
+    """Cancel a queued or running case; a result that arrives later is discarded."""
+    return _public(await manager.cancel(case_id))
+
+
+def _wanted(fields: str | None) -> list[str] | None:
+    if fields is None or not fields.strip():
+        return None
+    names = [f.strip() for f in fields.split(",") if f.strip()]
+    unknown = [n for n in names if n not in EXPORT_NAMES]
+    if unknown:
+        raise RequestValidationError(
+            [
+                {
+                    "type": "unknown_field",
+                    "loc": ("query", "fields"),
+                    "msg": f"unknown series field {name!r}; known: {', '.join(EXPORT_NAMES)}",
+                    "input": name,
+                }
+                for name in unknown
+            ]
+        )
+    return names
+
+
+def _csv(columns: dict[str, list[Any]]) -> str:
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(columns)
+    writer.writerows(zip(*columns.values(), strict=True))
+    return out.getvalue()
+
+
+@router.get(
+    "/{case_id}/series",
+    response_class=Response,
+    responses={
+        200: {
+            "description": "Columnar series, every name with its unit",
+            "content": {
+                "application/json": {
+                    "example": {"crank_deg": [0.0, 1.0], "side_force_N": [-12.5, -20.1]}
+                },
+                "text/csv": {"example": "crank_deg,side_force_N\n0.0,-12.5\n1.0,-20.1\n"},
+            },
+        },
+        **problem_responses(404, 409, 422),
+    },
+)
+async def get_series(
+    case_id: CaseId,
+    manager: ManagerDep,
+    fields: FieldsQuery = None,
+    format_: FormatQuery = "json",
+) -> Response:
+    """The time series over one cycle, columnar JSON or CSV; `fields` picks the columns."""
+    wanted = _wanted(fields)
+    text = await manager.series(case_id)
+    if wanted is None and format_ == "json":
+        return Response(text, media_type="application/json")
+    data: dict[str, list[Any]] = json.loads(text)
+    if wanted is not None:
+        order = ["crank_deg", *(n for n in dict.fromkeys(wanted) if n != "crank_deg")]
+        data = {name: data[name] for name in order if name in data}
+    if format_ == "csv":
+        return Response(
+            _csv(data),
+            media_type="text/csv; charset=utf-8",
+            headers={"Content-Disposition": f'inline; filename="{case_id}.csv"'},
+        )
+    return JSONResponse(data)

@@ -1,0 +1,68 @@
+"""Tables of the job store: one ``Job`` per case id, one ``CaseResult`` once it is done.
+
+Times are timezone-aware UTC in Python and naive UTC in SQLite. The time series of a
+result is zlib-compressed JSON in a blob with the sha256 of the blob beside it.
+"""
+
+from __future__ import annotations
+
+from datetime import UTC, datetime
+from typing import Any
+
+from sqlalchemy import JSON, Column, DateTime, LargeBinary, String, TypeDecorator
+from sqlmodel import Field, SQLModel
+
+STATUSES = ("queued", "running", "done", "failed", "cancelled")
+ACTIVE = ("queued", "running")
+
+
+def utcnow() -> datetime:
+    return datetime.now(UTC)
+
+
+class UTCDateTime(TypeDecorator[datetime]):
+    """Aware UTC datetimes stored as naive UTC (SQLite has no time zones)."""
+
+    impl = DateTime
+    cache_ok = True
+
+    def process_bind_param(self, value: datetime | None, dialect: Any) -> datetime | None:
+        if value is None:
+            return None
+        if value.tzinfo is None:
+            raise ValueError("naive datetime given to a UTC column")
+        return value.astimezone(UTC).replace(tzinfo=None)
+
+    def process_result_value(self, value: datetime | None, dialect: Any) -> datetime | None:
+        return None if value is None else value.replace(tzinfo=UTC)
+
+
+class Job(SQLModel, table=True):
+    """A solve of one case id: its state, its request and who may still write it."""
+
+    id: str = Field(primary_key=True, max_length=32)
+    kind: str = Field(default="case", max_length=16)
+    status: str = Field(default="queued", sa_column=Column(String(16), index=True, nullable=False))
+    progress: float = 0.0
+    created_at: datetime = Field(default_factory=utcnow, sa_type=UTCDateTime)
+    started_at: datetime | None = Field(default=None, sa_type=UTCDateTime)
+    finished_at: datetime | None = Field(default=None, sa_type=UTCDateTime)
+    error: str | None = None
+    request: dict[str, Any] = Field(sa_column=Column(JSON, nullable=False))
+    solver_version: str = Field(max_length=32)
+    attempt: str = Field(default="", max_length=32)
+    """Token of the current submission; writes from an older one are ignored."""
+
+
+class CaseResult(SQLModel, table=True):
+    """The finished result of a case id."""
+
+    __tablename__ = "case_result"
+
+    id: str = Field(primary_key=True, foreign_key="job.id", max_length=32)
+    summary: dict[str, Any] = Field(sa_column=Column(JSON, nullable=False))
+    series: bytes = Field(sa_column=Column(LargeBinary, nullable=False))
+    """zlib-compressed JSON: ``{"crank_deg": [...], "side_force_N": [...], ...}``"""
+    checksum: str = Field(max_length=64)
+    """sha256 of ``series`` (the compressed bytes)"""
+    created_at: datetime = Field(default_factory=utcnow, sa_type=UTCDateTime)
