@@ -1,0 +1,11 @@
+"""Lubrication kernels: the Reynolds equation, its cavitation and its integrals (MODEL §5, §8).
+
+Module map
+----------
+kernels     every ``@njit`` kernel (tridiagonal, active-set LCP, mass-conserving, red-black PSOR)
+            beside its plain numpy reference
+reynolds    1-D/2-D finite-volume average Reynolds solvers, cavitation (Reynolds, JFO),
+            superposition on a fixed cavitated set, load, moment, friction and flow integrals
+journal     the steady finite journal bearing: load, attitude, Sommerfeld, friction, side flow
+roughness   Patir-Cheng flow factors and Greenwood-Tripp asperity contact
+"""
