@@ -12,7 +12,7 @@ from fastapi import FastAPI
 
 from api import __version__, errors
 from api.jobs import Executor, JobManager, LocalExecutor
-from api.routes import cases, health, presets
+from api.routes import bearings, cases, health, presets
 from api.settings import Settings
 from db.store import Store
 
@@ -68,5 +68,6 @@ def create_app(
     app.add_middleware(errors.BodySizeLimit, max_bytes=settings.max_body_bytes)
     app.include_router(cases.router)
     app.include_router(presets.router)
+    app.include_router(bearings.router)
     app.include_router(health.router)
     return app

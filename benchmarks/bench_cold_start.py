@@ -15,9 +15,11 @@ from concurrent.futures import ProcessPoolExecutor
 def _measure(spawned_at: float) -> dict[str, float]:
     t_start = time.time()
     t0 = time.perf_counter()
-    import solver  # noqa: F401 - timing the import is the point
+    import solver
 
     t1 = time.perf_counter()
+    solver.warm()  # numba kernels: compiled, or loaded from NUMBA_CACHE_DIR
+    t1b = time.perf_counter()
     from api import worker
 
     t2 = time.perf_counter()
@@ -29,7 +31,8 @@ def _measure(spawned_at: float) -> dict[str, float]:
     return {
         "spawn (interpreter up)": t_start - spawned_at,
         "import solver": t1 - t0,
-        "import api.worker (pydantic schemas)": t2 - t1,
+        "solver.warm() (numba kernels)": t1b - t1,
+        "import api.worker (pydantic schemas)": t2 - t1b,
         "first case (warm-up)": t3 - t2,
         "second case": t4 - t3,
     }

@@ -145,10 +145,12 @@ def _load_summary(magnitude: np.ndarray) -> BearingLoadSummary:
 def warm() -> float:
     """Run one small case so that every compiled kernel is built (or loaded from the
     numba cache) before a worker takes jobs; returns the seconds it took."""
+    from solver.lubrication import reynolds
     from solver.params import OperatingPoint, Options
     from solver.presets import PAPER_L4, load_preset
 
     t0 = time.perf_counter()
+    reynolds.warm()
     op = OperatingPoint(speed=2000.0 * math.pi / 30.0, pressure=load_preset("full", 2000.0))
     run_case(Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0)))
     return time.perf_counter() - t0

@@ -2,6 +2,7 @@
 
 cases       POST/GET/DELETE /v1/cases, the series
 presets     GET /v1/presets, GET /v1/presets/{name}
+bearings    POST /v1/bearings/steady (synchronous)
 health      GET /health
 """
 
