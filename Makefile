@@ -29,7 +29,9 @@ lint: $(STAMP)
 	$(BIN)/ruff format --check .
 
 bench: $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
 	$(BIN)/python benchmarks/bench_crank_train.py
+	$(BIN)/python benchmarks/reynolds.py
 	$(BIN)/python benchmarks/bench_cached_get.py
 	$(BIN)/python benchmarks/bench_cold_start.py
 
