@@ -57,12 +57,15 @@ def _solve(args: argparse.Namespace) -> int:
 
 def _presets(args: argparse.Namespace) -> int:
     from solver.presets import ENGINES, defaults_markdown, load_presets_markdown
+    from solver.rings import RINGS_DEFAULTS
 
     if not args.table:
         print("\n".join(ENGINES))
         return 0
     print(f"## Defaults ({', '.join(ENGINES)})\n")
     print(defaults_markdown())
+    print("\n## Ring pack\n")
+    print(defaults_markdown(RINGS_DEFAULTS))
     print("\n## Load presets\n")
     print(load_presets_markdown())
     return 0

@@ -21,14 +21,15 @@ from solver.kinematics import crank_geometry, cylinder_volume, kinematics
 from solver.params import Case, InputError
 from solver.pressure import cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
+from solver.rings import rings_component
 
-SOLVER_VERSION = "0.1.0"
+SOLVER_VERSION = "0.2.0"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
 ComponentSolver = Callable[[CrankTrainState, Case], ComponentResult]
 
-COMPONENT_SOLVERS: dict[str, ComponentSolver] = {}
+COMPONENT_SOLVERS: dict[str, ComponentSolver] = {"rings": rings_component}
 """The lubricated components this version solves, in the order they are solved.
 A component registers here when it is built; its name then joins
 :data:`solver.params.BUILT_COMPONENTS`."""
@@ -145,12 +146,14 @@ def _load_summary(magnitude: np.ndarray) -> BearingLoadSummary:
 def warm() -> float:
     """Run one small case so that every compiled kernel is built (or loaded from the
     numba cache) before a worker takes jobs; returns the seconds it took."""
+    from solver import rings
     from solver.lubrication import reynolds
     from solver.params import OperatingPoint, Options
     from solver.presets import PAPER_L4, load_preset
 
     t0 = time.perf_counter()
     reynolds.warm()
+    rings.warm()
     op = OperatingPoint(speed=2000.0 * math.pi / 30.0, pressure=load_preset("full", 2000.0))
     run_case(Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0)))
     return time.perf_counter() - t0

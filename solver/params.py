@@ -15,10 +15,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
+
+if TYPE_CHECKING:
+    from solver.rings import RingPack
 
 Component = Literal["skirt", "rings", "bearings"]
-BUILT_COMPONENTS: tuple[Component, ...] = ()
+BUILT_COMPONENTS: tuple[Component, ...] = ("rings",)
 """Components whose lubrication models exist in this solver version."""
 KNOWN_COMPONENTS: tuple[Component, ...] = ("skirt", "rings", "bearings")
 
@@ -33,6 +36,15 @@ class InputError(ValueError):
         self.reason = reason
         text = f"{field} = {value!r} is outside its limit ({limit})"
         super().__init__(f"{text}: {reason}" if reason else text)
+
+
+@dataclass(frozen=True)
+class Default:
+    """One row of a defaults table: the input, its value and its source or reason."""
+
+    path: str
+    value: str
+    source: str
 
 
 @dataclass(frozen=True)
@@ -146,6 +158,8 @@ class Engine:
     crankshaft: Crankshaft
     conrod_bearing: JournalBearingGeometry
     main_bearing: JournalBearingGeometry
+    rings: RingPack | None = None
+    """The ring pack; None: the rings component uses its built-in default."""
 
 
 @dataclass(frozen=True)

@@ -16,6 +16,7 @@ from solver.params import (
     Combustion,
     Crankshaft,
     CrankTrain,
+    Default,
     Engine,
     ImepTarget,
     InputError,
@@ -24,6 +25,7 @@ from solver.params import (
     PeakTarget,
     SyntheticPressure,
 )
+from solver.rings import PAPER_L4_RINGS
 
 PAPER_L4 = Engine(
     name="paper-l4-1.5",
@@ -48,6 +50,7 @@ PAPER_L4 = Engine(
     ),
     conrod_bearing=JournalBearingGeometry(diameter=0.045, width=0.016),
     main_bearing=JournalBearingGeometry(diameter=0.050, width=0.018),
+    rings=PAPER_L4_RINGS,
 )
 
 ENGINES: dict[str, Engine] = {PAPER_L4.name: PAPER_L4}
@@ -58,13 +61,6 @@ def engine_preset(name: str) -> Engine:
         return ENGINES[name]
     except KeyError:
         raise InputError("engine", name, f"one of {sorted(ENGINES)}") from None
-
-
-@dataclass(frozen=True)
-class Default:
-    path: str
-    value: str
-    source: str
 
 
 DEFAULTS: tuple[Default, ...] = (
@@ -194,10 +190,10 @@ def load_preset(
     return SyntheticPressure(comb, target)
 
 
-def defaults_markdown() -> str:
-    """The defaults table of ``paper-l4-1.5`` as Markdown (README, ``desaxe presets --table``)."""
+def defaults_markdown(table: tuple[Default, ...] = DEFAULTS) -> str:
+    """A defaults table as Markdown (README, ``desaxe presets --table``)."""
     rows = ["| input | default | source or reason |", "| --- | --- | --- |"]
-    rows += [f"| `{d.path}` | {d.value} | {d.source} |" for d in DEFAULTS]
+    rows += [f"| `{d.path}` | {d.value} | {d.source} |" for d in table]
     return "\n".join(rows)
 
 

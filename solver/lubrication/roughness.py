@@ -596,7 +596,8 @@ def _pressure_fit(row: PatirChengRow, H: Array) -> Array:
 
 
 def _shear_flow_fit(row: PatirChengRow, H: Array) -> Array:
-    low = row.A1 * H**row.alpha1 * np.exp(-row.alpha2 * H + row.alpha3 * H * H)
+    Hl = np.minimum(H, _PHI_S_SWITCH)  # keeps exp(alpha3 H^2) of the unused branch finite
+    low = row.A1 * Hl**row.alpha1 * np.exp(-row.alpha2 * Hl + row.alpha3 * Hl * Hl)
     high = row.A2 * np.exp(-0.25 * H)
     return np.where(H <= _PHI_S_SWITCH, low, high)
 

@@ -96,14 +96,15 @@ def test_canonical_id_ignores_spelling_not_physics() -> None:
         case_body(crank_offset_mm=12.0000000000001),
         case_body(operating_point={"load": {"preset": "full"}, "speed_rpm": 2000.0}),
         case_body(options={"components": []}),
-        case_body(options={"crank_step_deg": 1}),
-        {k: v for k, v in case_body().items() if k != "options"},
+        case_body(options={"crank_step_deg": 1.0, "components": []}),
     ]
     for body in same:
         assert CaseCreate.model_validate(body).case_id() == base, body
     different = [
         case_body(crank_offset_mm=12.001),
         case_body(options={"components": ["skirt"]}),
+        # no options: every built component is solved, which is other physics
+        {k: v for k, v in case_body().items() if k != "options"},
         case_body(
             operating_point={"speed_rpm": 2000, "load": "full", "combustion": {"wiebe_m": 2.5}}
         ),

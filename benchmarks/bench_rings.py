@@ -1,0 +1,104 @@
+"""Time the ring pack, warm: one film cycle of the three rings at 1 deg (target < 100 ms).
+
+Run ``.venv/bin/python benchmarks/bench_rings.py`` (``--repeats N``). Case: the
+paper engine, 2000 rpm full load, zero offset, default ring pack and numerics
+(61 nodes per land, Reynolds cavitation).
+
+Printed (medians of ``repeats`` runs, the numba kernels compiled beforehand):
+
+* one ring-pack cycle: the three rings marched once over the 720 steps of the
+  cycle (the unit of work the target is about);
+* the blow-by labyrinth until periodic;
+* the whole component, ``solve_rings``: labyrinth, spin-up and the film cycles
+  until the trace repeats (usually two).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+from solver.blowby import solve_labyrinth
+from solver.case import crank_angles
+from solver.components import CrankTrainState
+from solver.dynamics import cylinder_forces, main_bearing_loads
+from solver.kinematics import crank_geometry, kinematics
+from solver.params import Case, OperatingPoint, Options
+from solver.presets import PAPER_L4, load_preset
+from solver.pressure import cylinder_pressure
+from solver.rings import PAPER_L4_RINGS, ring_film, solve_ring_pack, solve_rings, warm
+
+
+def state(step_deg: float = 1.0) -> CrankTrainState:
+    """The crank-train state of the benchmark case, built as ``run_case`` builds it."""
+    case = Case(
+        PAPER_L4,
+        OperatingPoint(2000.0 * np.pi / 30.0, load_preset("full", 2000.0)),
+        0.0,
+        Options(crank_step_deg=step_deg),
+    )
+    train = case.engine.crank_train
+    geom = crank_geometry(train, case.crank_offset)
+    deg = crank_angles(step_deg, case.engine.crankshaft.n_cylinders)
+    theta = np.radians(deg)
+    kin = kinematics(geom, theta, case.operating_point.speed)
+    p = cylinder_pressure(case.operating_point.pressure, geom, theta).p
+    forces = cylinder_forces(geom, kin, case.engine.masses, p, train.crankcase_pressure)
+    mains = main_bearing_loads(
+        geom, case.engine.masses, case.engine.crankshaft, theta, case.operating_point.speed, forces
+    )
+    return CrankTrainState(deg, geom, kin, p, train.crankcase_pressure, forces, mains, PAPER_L4)
+
+
+def median_ms(fn, repeats: int) -> float:
+    fn()
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times) * 1e3
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeats", type=int, default=20)
+    args = parser.parse_args()
+    warm()
+    st = state()
+    pack = PAPER_L4_RINGS
+    sol = solve_ring_pack(st, pack)
+    dt = st.step / st.kin.omega
+
+    def one_cycle() -> None:
+        for i, ring in enumerate(pack.rings):
+            ring_film(
+                ring, pack, st.geom.bore, st.kin.Yd, sol.p_above[i], sol.p_below[i], dt,
+                periodic=False, h_start=float(sol.films[i].min_film[-1]),
+            )  # fmt: skip
+
+    def labyrinth() -> None:
+        solve_labyrinth(
+            st.pressure, st.crankcase_pressure, [r.gap_area for r in pack.rings],
+            pack.land_volumes, dt, cd=pack.discharge_coefficient,
+            gas_constant=pack.gas_constant, temperature=pack.gas_temperature, kappa=pack.kappa,
+        )  # fmt: skip
+
+    result = solve_rings(st)
+    print(
+        f"one ring-pack cycle (3 rings, 720 steps of 1 deg): "
+        f"{median_ms(one_cycle, args.repeats):.1f} ms (target < 100 ms)"
+    )
+    print(f"blow-by labyrinth until periodic: {median_ms(labyrinth, args.repeats):.2f} ms")
+    print(
+        f"solve_rings (labyrinth, spin-up, {result.convergence['cycles']:.0f} film cycles): "
+        f"{median_ms(lambda: solve_rings(st), args.repeats):.1f} ms; mean power "
+        f"{result.power_loss:.1f} W, blow-by {result.extras['blowby_l_min']:.2f} l/min per cylinder"
+    )
+
+
+if __name__ == "__main__":
+    main()

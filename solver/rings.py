@@ -1,0 +1,1332 @@
+"""Piston ring pack: film, friction and blow-by over the cycle (MODEL §7, Rohde 1980).
+
+Each ring is one or more lands (a compression ring's barrel or taper face, the two
+narrow lands of the oil-control ring) pressed against the liner by its elastic
+tension and the gas behind it. Across each land's axial width the 1-D average
+Reynolds equation (Patir & Cheng 1978, :mod:`solver.lubrication.reynolds`) holds in
+the ring's frame, where the ring is still and the liner slides:
+
+.. math:: \\frac{d}{dz}\\Big(\\frac{\\phi_z h^3}{12\\eta}\\frac{dp}{dz}\\Big)
+          = \\frac{U}{2}\\frac{d}{dz}(h_T + \\sigma\\phi_s) + \\frac{dh_T}{dt},
+          \\qquad U = -\\dot Y, \\qquad h(z, t) = h_m(t) + f(z)
+
+with ``z`` across the face from its head-side edge towards the crank (along the
+piston displacement ``Y``), ``f`` the face profile (drop below the crown) and
+``h_m`` the minimum film. The gas pressures above and below the land are its edge
+pressures; the film ruptures at the lower of the two (Reynolds / Swift-Stieber, or
+the mass-conserving option). Greenwood–Tripp asperity pressure acts where the film
+is thin. The radial balance of the ring (paper Eq. 7), per unit circumference,
+
+.. math:: \\sum_{lands}\\int (p - p_b)\\,dz + \\int P_c\\,dz = b\\,p_{TE}
+          = F_t / R, \\qquad p_{TE} = \\frac{F_t}{b R}
+
+(``F_t`` the tangential tension, ``p_b`` the gas pressure in the groove behind the
+ring; written absolute it is MODEL's ``F_oil + F_c = 2 pi R b (p_TE + p_b)``), is
+solved at each crank step for ``h_m`` with the squeeze rate implicit in time
+(second-order backward differences, ``dh_m/dt = (3 h^n - 4 h^{n-1} + h^{n-2})/(2 dt)``):
+a bracketed Newton iteration on ``ln h_m`` with secant slopes (each residual one
+Reynolds solve). Whole cycles repeat until the film trace is periodic.
+
+Friction on the liner is the average shear of Patir & Cheng (1979), ``tau = -eta U/h
+(phi_f + phi_fs) - phi_fp h/2 dp/dz`` (:func:`solver.lubrication.reynolds.shear_stress`,
+the liner being the moving surface), with the Couette part scaled by the film
+fraction in the ruptured zone (the oil the full film carries past the rupture,
+striated), plus boundary friction ``mu_f P_c``. The force on the piston is its
+opposite; its power ``|F_f dY/dt|``.
+
+Asperity contact is Greenwood–Tripp in the paper's modulus convention
+(``2/E' = (1-nu1^2)/E1 + (1-nu2^2)/E2`` with ``8 sqrt(2) pi / 15``,
+:func:`solver.lubrication.roughness.asperity_pressure`), on the local nominal gap.
+Oil supply: flooded by default (every land edge a full film at the gas pressure);
+with an available oil film ``h_oil`` on the liner a land is wet only where a full
+film's Couette content is below ``2 h_oil`` (:class:`RingPack`), which is where the
+reversal zones get their mixed lubrication.
+
+The gas pressures between the rings come first, from the orifice-volume labyrinth of
+:mod:`solver.blowby`: the ring films do not change the gas flow through the end gaps.
+
+Module map: :class:`FaceProfile`, :class:`Land`, :class:`Ring`, :class:`RingPack`
+(inputs, once per engine), :data:`PAPER_L4_RINGS` and :data:`RINGS_DEFAULTS`,
+:class:`RingNumerics`, :func:`land_film` (one land at one instant through the
+lubrication kernels: the reference), :func:`ring_film` (one ring over a time
+series), :func:`solve_ring_pack` (the whole pack over the cycle),
+:func:`solve_rings` and :func:`rings_component` (the component contract). The numba
+kernels sit in the marked section at the end; they call the Reynolds kernels of
+:mod:`solver.lubrication.kernels` and are to move there.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from typing import Literal
+
+import numpy as np
+from numba import njit
+
+from solver import blowby
+from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.lubrication import kernels
+from solver.lubrication import reynolds as rey
+from solver.lubrication import roughness as rough
+from solver.params import Default, InputError
+
+__all__ = [
+    "KGF",
+    "PAPER_L4_RINGS",
+    "RINGS_DEFAULTS",
+    "FaceProfile",
+    "Land",
+    "LandFilm",
+    "Ring",
+    "RingFilm",
+    "RingNumerics",
+    "RingPack",
+    "RingPackSolution",
+    "land_film",
+    "land_grid",
+    "ring_film",
+    "rings_component",
+    "solve_ring_pack",
+    "solve_rings",
+]
+
+KGF = 9.80665
+"""One kilogram-force [N]."""
+
+BackPressure = Literal["max", "above", "below"]
+
+
+# --------------------------------------------------------------------------- #
+# Inputs
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class FaceProfile:
+    """Radial drop ``f(z)`` of a land's face below its crown [m], ``z`` from the
+    land's head-side edge.
+
+    crown_height : drop of the parabola at half the land width from the crown [m]
+    crown_offset : crown position from the land's mid-width, ``+`` towards the
+        crank [m]; beyond an edge it makes a taper face
+    table : optional ``(z / width, drop [m])`` pairs covering 0..1, interpolated
+        linearly; replaces the parabola. The drop is measured from its lowest value.
+
+    .. math:: f(z) = c\\,\\Big(\\frac{z - (w/2 + e)}{w/2}\\Big)^2 - \\min_{[0, w]}(\\cdot)
+    """
+
+    crown_height: float = 0.0
+    crown_offset: float = 0.0
+    table: tuple[tuple[float, float], ...] | None = None
+
+    def validate(self, where: str, width: float) -> None:
+        if self.table is None:
+            if not (math.isfinite(self.crown_height) and self.crown_height >= 0.0):
+                raise InputError(f"{where}.crown_height", self.crown_height, ">= 0 m")
+            if not math.isfinite(self.crown_offset):
+                raise InputError(f"{where}.crown_offset", self.crown_offset, "finite")
+            return
+        t = np.asarray(self.table, float)
+        if t.ndim != 2 or t.shape[1] != 2 or t.shape[0] < 2:
+            raise InputError(f"{where}.table", t.shape, "(n >= 2, 2) pairs (z/width, drop)")
+        s = t[:, 0]
+        if not (np.all(np.diff(s) > 0.0) and s[0] <= 0.0 and s[-1] >= 1.0):
+            raise InputError(f"{where}.table", s.tolist(), "increasing z/width covering 0..1")
+        if not np.all(np.isfinite(t[:, 1])):
+            raise InputError(f"{where}.table", "non-finite drop", "finite drops [m]")
+
+    def drop(self, z, width: float) -> np.ndarray:
+        """``f(z)`` [m] at positions ``z`` [m] across a land of ``width`` [m]; zero at
+        the lowest point of the face."""
+        z = np.asarray(z, float)
+        if self.table is not None:
+            t = np.asarray(self.table, float)
+            raw = np.interp(z / width, t[:, 0], t[:, 1])
+            inside = (t[:, 0] >= 0.0) & (t[:, 0] <= 1.0)
+            ends = np.interp([0.0, 1.0], t[:, 0], t[:, 1])
+            return raw - min(float(t[inside, 1].min(initial=np.inf)), float(ends.min()))
+        half = 0.5 * width
+        zc = half + self.crown_offset
+        lowest = min(max(zc, 0.0), width)
+        c = self.crown_height / half**2
+        return c * ((z - zc) ** 2 - (lowest - zc) ** 2)
+
+    def crown(self, width: float) -> float:
+        """Position of the face's lowest point [m] (where ``h = h_m``)."""
+        if self.table is not None:
+            z = np.linspace(0.0, width, 2001)
+            return float(z[np.argmin(self.drop(z, width))])
+        return min(max(0.5 * width + self.crown_offset, 0.0), width)
+
+
+@dataclass(frozen=True)
+class Land:
+    """One face of a ring running on the liner: axial width [m] and profile."""
+
+    width: float
+    profile: FaceProfile = field(default_factory=FaceProfile)
+
+
+@dataclass(frozen=True)
+class Ring:
+    """One ring of the pack, top (head side) first.
+
+    name : label
+    width : axial width ``b`` of the ring [m] (the paper's ring width, summed)
+    tension : tangential tension ``F_t`` [N] (the force that closes the end gap; the
+        paper's ring tension, summed); elastic pressure ``p_TE = F_t / (b R)``
+    gap_area : flow area of the end gap [m^2] (blow-by orifice)
+    lands : the faces on the liner, head side first; their widths may not exceed
+        ``width`` (an oil-control ring: two narrow lands; the rest of its width,
+        between the lands, sees the groove pressure on both sides and cancels)
+    back_pressure : the gas pressure behind the ring and between its lands:
+        ``"max"`` the higher of the two sides (the ring seats on the flank away from
+        it and the groove fills from it: compression rings), ``"above"`` or
+        ``"below"`` (an oil ring whose groove drains to the crankcase)
+    """
+
+    name: str
+    width: float
+    tension: float
+    gap_area: float
+    lands: tuple[Land, ...]
+    back_pressure: BackPressure = "max"
+
+    def elastic_pressure(self, bore: float) -> float:
+        """``p_TE = 2 F_t / (b D)`` [Pa]."""
+        return 2.0 * self.tension / (self.width * bore)
+
+    def validate(self, where: str) -> None:
+        for name in ("width", "tension", "gap_area"):
+            v = getattr(self, name)
+            positive = name == "width"
+            if not (math.isfinite(v) and (v > 0.0 if positive else v >= 0.0)):
+                raise InputError(f"{where}.{name}", v, "> 0" if positive else ">= 0")
+        if not self.lands:
+            raise InputError(f"{where}.lands", (), "at least one land")
+        total = 0.0
+        for j, land in enumerate(self.lands):
+            if not (math.isfinite(land.width) and land.width > 0.0):
+                raise InputError(f"{where}.lands[{j}].width", land.width, "> 0 m")
+            land.profile.validate(f"{where}.lands[{j}].profile", land.width)
+            total += land.width
+        if total > self.width * (1.0 + 1e-9):
+            raise InputError(f"{where}.lands", total, f"<= ring width {self.width} m")
+        if self.back_pressure not in ("max", "above", "below"):
+            raise InputError(f"{where}.back_pressure", self.back_pressure, "max | above | below")
+
+
+@dataclass(frozen=True)
+class RingPack:
+    """The ring pack of one piston: rings, gas spaces, lubricant and surfaces.
+
+    rings : top compression, second, oil control (1 to 3 rings)
+    land_volumes : gas volume between ring ``k`` and ``k + 1`` (land annulus and the
+        groove behind the lower ring) [m^3], one per pair
+    viscosity : lubricant dynamic viscosity on the liner [Pa s]
+    liner_roughness, ring_roughness : RMS roughness of the liner (the surface that
+        moves in the ring's frame) and of the ring faces [m]
+    gamma : Peklenik surface-pattern parameter of both surfaces [-]
+    n_beta_sigma, sigma_over_beta : Greenwood–Tripp groups [-]
+    composite_modulus : ``E'`` with ``2/E' = (1-nu1^2)/E1 + (1-nu2^2)/E2`` [Pa]
+    boundary_friction : coefficient ``mu_f`` of the asperity contact [-]
+    oil_film : oil film available on the liner [m]; None: every land flooded. The
+        liner carries ``U h_oil``, a full film ``U/2 C`` (``C = h_T + sigma phi_s``
+        its Couette content), so a land is wet only where ``C <= 2 h_oil``: the
+        Reynolds model holds the dry parts at the gas pressure of their edge, the
+        mass-conserving one feeds the film fraction ``2 h_oil / C`` at the inlet
+    gas_temperature : temperature of the gas in the lands and gaps [K]
+    gas_constant : specific gas constant of the blow-by gas [J/(kg K)]
+    kappa : ratio of specific heats of the blow-by gas [-]
+    discharge_coefficient : of the end gaps [-]
+    """
+
+    rings: tuple[Ring, ...]
+    land_volumes: tuple[float, ...]
+    viscosity: float
+    liner_roughness: float
+    ring_roughness: float
+    gamma: float = 1.0
+    n_beta_sigma: float = 0.04
+    sigma_over_beta: float = 1.0e-3
+    composite_modulus: float = 1.56e11
+    boundary_friction: float = 0.1
+    oil_film: float | None = None
+    gas_temperature: float = 400.0
+    gas_constant: float = 287.0
+    kappa: float = 1.35
+    discharge_coefficient: float = 0.65
+
+    @property
+    def sigma(self) -> float:
+        """Composite RMS roughness [m]."""
+        return rough.combined_roughness(self.liner_roughness, self.ring_roughness)
+
+    @property
+    def asperity(self) -> rough.AsperityParams:
+        return rough.AsperityParams.from_roughness(
+            self.sigma, self.composite_modulus, self.n_beta_sigma, self.sigma_over_beta
+        )
+
+    @property
+    def total_width(self) -> float:
+        return sum(r.width for r in self.rings)
+
+    @property
+    def total_tension(self) -> float:
+        return sum(r.tension for r in self.rings)
+
+    def validate(self) -> None:
+        if not 1 <= len(self.rings) <= 3:
+            raise InputError("rings", len(self.rings), "1 to 3 rings (the result series)")
+        for i, ring in enumerate(self.rings):
+            ring.validate(f"rings[{i}]")
+        if len(self.land_volumes) != len(self.rings) - 1:
+            raise InputError(
+                "land_volumes", len(self.land_volumes), f"{len(self.rings) - 1}: one per land"
+            )
+        for k, v in enumerate(self.land_volumes):
+            if not (math.isfinite(v) and v > 0.0):
+                raise InputError(f"land_volumes[{k}]", v, "> 0 m^3")
+        positive = (
+            "viscosity",
+            "gas_temperature",
+            "gas_constant",
+            "discharge_coefficient",
+            "composite_modulus",
+            "n_beta_sigma",
+            "sigma_over_beta",
+        )
+        for name in positive:
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0.0):
+                raise InputError(name, v, "> 0")
+        for name in ("liner_roughness", "ring_roughness", "boundary_friction"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v >= 0.0):
+                raise InputError(name, v, ">= 0")
+        if self.sigma <= 0.0:
+            raise InputError("liner_roughness, ring_roughness", 0.0, "not both 0")
+        if not 1.0 / 9.0 <= self.gamma <= 9.0:
+            raise InputError("gamma", self.gamma, "[1/9, 9] (Patir-Cheng fits)")
+        if self.oil_film is not None and not (math.isfinite(self.oil_film) and self.oil_film > 0):
+            raise InputError("oil_film", self.oil_film, "> 0 m or None (flooded)")
+        if not 1.0 < self.kappa < 2.0:
+            raise InputError("kappa", self.kappa, "1 < kappa < 2")
+
+
+def _barrel(width: float, crown: float, offset: float = 0.0) -> Land:
+    return Land(width, FaceProfile(crown, offset))
+
+
+PAPER_L4_RINGS = RingPack(
+    rings=(
+        Ring("top", 1.2e-3, 0.90 * KGF, 0.10e-6, (_barrel(1.2e-3, 8.0e-6),), "max"),
+        Ring("second", 1.5e-3, 0.85 * KGF, 0.15e-6, (_barrel(1.5e-3, 10.0e-6, 0.5e-3),), "max"),
+        Ring(
+            "oil",
+            2.5e-3,
+            3.34 * KGF,
+            0.50e-6,
+            (_barrel(0.25e-3, 1.5e-6), _barrel(0.25e-3, 1.5e-6)),
+            "below",
+        ),
+    ),
+    land_volumes=(0.50e-6, 0.60e-6),
+    viscosity=6.0e-3,
+    liner_roughness=0.40e-6,
+    ring_roughness=0.20e-6,
+    gamma=1.0,
+    n_beta_sigma=0.04,
+    sigma_over_beta=1.0e-3,
+    composite_modulus=rough.composite_modulus(110e9, 0.26, 210e9, 0.30),
+    boundary_friction=0.10,
+    oil_film=None,
+    gas_temperature=400.0,
+    gas_constant=287.0,
+    kappa=1.35,
+    discharge_coefficient=0.65,
+)
+"""Ring pack of ``paper-l4-1.5`` (bore 75.5 mm); see :data:`RINGS_DEFAULTS`."""
+
+RINGS_DEFAULTS: tuple[Default, ...] = (
+    Default(
+        "rings.*.width",
+        "1.2 + 1.5 + 2.5 = 5.2 mm",
+        "paper Table 1 total ring width 5.2 mm; split as the common metric pack of a "
+        "75 mm gasoline bore (1.2 mm top, 1.5 mm second, 2.5 mm two-piece oil ring)",
+    ),
+    Default(
+        "rings.*.tension",
+        "0.90 + 0.85 + 3.34 = 5.09 kgf",
+        "paper Table 1 total ring tension 5.09 kgf (tangential); the oil ring takes about "
+        "two thirds, as in low-tension packs of the 1990s; elastic pressures "
+        "1.9, 1.4 and 3.5 bar",
+    ),
+    Default(
+        "rings.top.lands",
+        "one 1.2 mm barrel face, crown 8 um at the edges, centred",
+        "symmetric barrel of a run-in top ring (crown heights of 5-15 um over the face "
+        "are usual); the paper gives no profile",
+    ),
+    Default(
+        "rings.second.lands",
+        "one 1.5 mm face, crown 10 um, offset 0.5 mm towards the crank",
+        "a taper (Napier) scraper face as a parabola whose lowest point is 0.25 mm from "
+        "the lower edge: 28 um drop at the upper edge, 1 um at the lower",
+    ),
+    Default(
+        "rings.oil.lands",
+        "two 0.25 mm lands, crown 1.5 um at their edges",
+        "two-piece oil ring rails of 0.15-0.3 mm, rounded by running in",
+    ),
+    Default(
+        "rings.*.gap_area",
+        "0.10, 0.15, 0.50 mm^2",
+        "hot end gaps of 0.2-0.4 mm times the land clearance they open into; with the "
+        "volumes below they give 2.5 l/min blow-by per cylinder at 2000 rpm full load, "
+        "under 1 % of the air flow, usual for a new gasoline engine",
+    ),
+    Default(
+        "rings.back_pressure",
+        "higher side (compression rings), crankcase side (oil ring)",
+        "gas seats a compression ring on the flank away from the higher pressure and "
+        "fills the groove behind it; the oil-ring groove drains to the crankcase",
+    ),
+    Default(
+        "rings.land_volumes",
+        "0.50, 0.60 cm^3",
+        "second and third land annuli (about 3.5 mm x 0.4 mm round a 75.5 mm bore) with "
+        "the groove volume behind the ring below",
+    ),
+    Default(
+        "rings.viscosity",
+        "6.0 mPa s",
+        "SAE 10W-30 near 120 °C, the liner temperature of the ring travel at full load",
+    ),
+    Default(
+        "rings.roughness",
+        "liner 0.40 um, ring 0.20 um RMS (sigma 0.45 um), gamma 1",
+        "plateau-honed cast-iron liner and a lapped ring face; MODEL §5 isotropic default",
+    ),
+    Default(
+        "rings.asperity",
+        "n beta sigma 0.04, sigma/beta 1e-3, E' 156 GPa",
+        "Greenwood-Tripp groups as in solver.lubrication.roughness.AsperityParams; "
+        "cast-iron liner (110 GPa, 0.26) on a steel ring (210 GPa, 0.30), paper's "
+        "2/E' convention",
+    ),
+    Default(
+        "rings.boundary_friction",
+        "0.10",
+        "boundary friction of ring on liner in engine oil, 0.08-0.13 in the literature",
+    ),
+    Default("rings.oil_film", "flooded", "issue 5: flooded by default, starved as an option"),
+    Default(
+        "rings.gas",
+        "400 K, R 287 J/(kg K), kappa 1.35, Cd 0.65",
+        "isothermal crevice gas at the piston wall temperature (Namazian & Heywood "
+        "1982); burned gas near air; sharp-edged gap",
+    ),
+)
+"""Every default of :data:`PAPER_L4_RINGS` with its source or its reason."""
+
+
+@dataclass(frozen=True)
+class RingNumerics:
+    """Solver settings of the ring pack.
+
+    nodes_per_land : grid nodes across each land (uniform)
+    cavitation : "reynolds" (Swift-Stieber) or "mass_conserving" (JFO)
+    balance_tol : radial balance residual over the ring's load scale
+        (``F_t/R`` plus the gas load across the face)
+    film_tol : accept a step when the bracket on ``h_m`` is narrower than this,
+        relative, even if the residual is not below ``balance_tol`` there: where
+        it jumps across zero (a starved meniscus crossing a node leaves small jumps)
+    jump_tol : the largest such residual accepted; a step that needs more is an
+        error (:class:`~solver.components.ConvergenceError`)
+    max_balance_iter : iterations of the radial balance per step
+    min_film, max_film : bounds of the minimum film [m]; an equilibrium outside
+        them is an error (above: the gas lifts the ring off the liner)
+    cycle_tol : stop repeating cycles when no film of the trace changes by more than
+        this, relative, between two cycles
+    max_cycles : film cycles before :class:`~solver.components.ConvergenceError`
+    blowby_tol, max_blowby_cycles : the labyrinth's periodicity (see
+        :func:`solver.blowby.solve_labyrinth`)
+    """
+
+    nodes_per_land: int = 61
+    cavitation: Literal["reynolds", "mass_conserving"] = "reynolds"
+    balance_tol: float = 1e-9
+    film_tol: float = 1e-10
+    jump_tol: float = 1e-2
+    max_balance_iter: int = 100
+    min_film: float = 1e-9
+    max_film: float = 2e-4
+    cycle_tol: float = 1e-4
+    max_cycles: int = 30
+    blowby_tol: float = 1e-7
+    max_blowby_cycles: int = 200
+
+    def validate(self) -> None:
+        if self.nodes_per_land < 5:
+            raise InputError("nodes_per_land", self.nodes_per_land, ">= 5")
+        if self.cavitation not in ("reynolds", "mass_conserving"):
+            raise InputError("cavitation", self.cavitation, "reynolds | mass_conserving")
+        if not 0.0 < self.min_film < self.max_film:
+            raise InputError("min_film, max_film", (self.min_film, self.max_film), "0 < min < max")
+        for name in ("balance_tol", "film_tol", "jump_tol", "cycle_tol", "blowby_tol"):
+            if not 0.0 < getattr(self, name) < 0.1:
+                raise InputError(name, getattr(self, name), "in (0, 0.1)")
+        for name in ("max_balance_iter", "max_cycles", "max_blowby_cycles"):
+            if getattr(self, name) < 1:
+                raise InputError(name, getattr(self, name), ">= 1")
+
+
+DEFAULT_NUMERICS = RingNumerics()
+
+
+# --------------------------------------------------------------------------- #
+# Film properties: tables of the roughness functions for the kernels
+# --------------------------------------------------------------------------- #
+
+_LNH_LO = math.log(1e-3)
+_LNH_HI = math.log(300.0)
+_N_TABLE = 6000
+(PHI_Z, PHI_S, F1, SLOPE, PHI_F, PHI_FS, PHI_FP, LN_PC) = range(8)
+
+
+def _phi_s(H, gamma: float, liner: float, ring: float) -> np.ndarray:
+    return np.asarray(rough.phi_s(H, gamma, liner, ring))
+
+
+@lru_cache(maxsize=16)
+def _tables(
+    liner: float, ring: float, gamma: float, asperity: rough.AsperityParams
+) -> tuple[np.ndarray, float, float]:
+    """The roughness functions on a uniform grid of ``ln H`` (rows as the constants
+    above): flow factors, ``F_1 = h_T/sigma - H``, ``dh_T/dh``, shear factors and
+    ``ln P_c``. Linear interpolation in ``ln H`` is within 2e-5 of the exact
+    functions (relative) where they matter; outside the grid they are held."""
+    lnh = np.linspace(_LNH_LO, _LNH_HI, _N_TABLE)
+    H = np.exp(lnh)
+    tab = np.empty((8, _N_TABLE))
+    tab[PHI_Z] = rough.phi_z(H, gamma)
+    tab[PHI_S] = _phi_s(H, gamma, liner, ring)
+    tab[F1] = rough.greenwood_tripp(1.0, H)
+    tab[SLOPE] = rough.expected_gap_slope(H)
+    tab[PHI_F] = rough.phi_f(H)
+    tab[PHI_FS] = rough.phi_fs(H, gamma, liner, ring)
+    tab[PHI_FP] = rough.phi_fp(H, gamma)
+    pc = np.asarray(rough.asperity_pressure(H, asperity))
+    tab[LN_PC] = np.log(np.maximum(pc, 1e-300))
+    tab.setflags(write=False)
+    return tab, _LNH_LO, (_N_TABLE - 1) / (_LNH_HI - _LNH_LO)
+
+
+def _pack_tables(pack: RingPack) -> tuple[np.ndarray, float, float]:
+    return _tables(pack.liner_roughness, pack.ring_roughness, pack.gamma, pack.asperity)
+
+
+# --------------------------------------------------------------------------- #
+# One land at one instant: the reference through solver.lubrication.reynolds
+# --------------------------------------------------------------------------- #
+
+
+def land_grid(land: Land, nodes: int) -> rey.Grid1D:
+    """The grid across a land: ``nodes`` uniform nodes from the head-side edge."""
+    return rey.Grid1D.uniform(land.width, nodes)
+
+
+@dataclass(frozen=True)
+class LandFilm:
+    """The film of one land at one instant.
+
+    grid, problem, solution : the Reynolds problem and its solution (``solution.theta``
+        carries the film fraction used for the shear, also under Reynolds cavitation)
+    load : ``integral (p - p_back) dz`` [N/m]
+    contact : ``integral P_c dz`` [N/m]
+    friction : shear force on the liner along ``+z``, per unit circumference [N/m]
+        (hydrodynamic; the boundary part is ``-mu_f contact sign(U)``)
+    """
+
+    grid: rey.Grid1D
+    problem: rey.Reynolds1D
+    solution: rey.ReynoldsSolution
+    load: float
+    contact: float
+    friction: float
+
+
+def reynolds_film_fraction(problem: rey.Reynolds1D, solution: rey.ReynoldsSolution) -> np.ndarray:
+    """Film fraction at the nodes of a Reynolds-cavitated 1-D film.
+
+    In the ruptured zone the film is striated: the Couette content ``theta C`` that
+    crosses a ruptured cell is the flow that entered it, ``theta_i = min(1, q_in /
+    (U/2 C_i))`` with ``C_i`` the content of the cell's downstream face; swept in
+    the sliding direction from the inlet. Full nodes carry 1. Pure squeeze
+    (``U = 0``): 1 everywhere (no Couette shear to scale).
+    """
+    n = problem.grid.n
+    theta = np.ones(n)
+    u = problem.speed
+    if u == 0.0:
+        return theta
+    cav = np.asarray(solution.cavitated, bool)
+    a = problem.conductance / problem.grid.spacing
+    c = problem.content
+    p = solution.p
+    half = 0.5 * abs(u)
+    if u > 0.0:
+        for i in range(1, n - 1):
+            if cav[i]:
+                q_in = half * c[i - 1] * theta[i - 1] - a[i - 1] * (p[i] - p[i - 1])
+                theta[i] = min(1.0, max(q_in, 0.0) / (half * c[i]))
+    else:
+        for i in range(n - 2, 0, -1):
+            if cav[i]:
+                q_in = half * c[i] * theta[i + 1] - a[i] * (p[i] - p[i + 1])
+                theta[i] = min(1.0, max(q_in, 0.0) / (half * c[i - 1]))
+    return theta
+
+
+def land_film(
+    land: Land,
+    pack: RingPack,
+    h_min: float,
+    speed: float,
+    p_start: float,
+    p_end: float,
+    p_back: float,
+    dhdt: float = 0.0,
+    nodes: int = DEFAULT_NUMERICS.nodes_per_land,
+    cavitation: Literal["reynolds", "mass_conserving"] = "reynolds",
+) -> LandFilm:
+    """One flooded land's film at the minimum film ``h_min`` [m], liner speed
+    ``speed`` [m/s] along ``+z`` (``-dY/dt``), edge pressures ``p_start`` (head side),
+    ``p_end`` [Pa] and squeeze ``dhdt`` [m/s], through :mod:`solver.lubrication`
+    (``film_1d``, ``solve``, ``load``, ``friction``): the plain reference of the
+    ring kernel, with the exact roughness functions instead of the tables.
+    """
+    grid = land_grid(land, nodes)
+    sigma = pack.sigma
+
+    def gap(z):
+        return h_min + land.profile.drop(z, land.width)
+
+    def mean_gap(z):
+        return sigma * np.asarray(rough.expected_gap(gap(z) / sigma))
+
+    Hf = gap(grid.faces) / sigma
+    Hn = gap(grid.nodes) / sigma
+    g, s1, s2 = pack.gamma, pack.liner_roughness, pack.ring_roughness
+    problem = rey.film_1d(
+        grid,
+        gap,
+        pack.viscosity,
+        speed,
+        np.asarray(rough.expected_gap_slope(Hn)) * dhdt,
+        p_start,
+        p_end,
+        phi_z=rough.phi_z(Hf, g),
+        phi_s=_phi_s(Hf, g, s1, s2),
+        sigma=sigma,
+        h_t=mean_gap,
+    )
+    settings = rey.ReynoldsSettings(cavitation=cavitation, p_cav=min(p_start, p_end))
+    sol = rey.solve(problem, settings)
+    if cavitation == "reynolds":
+        sol = replace(sol, theta=reynolds_film_fraction(problem, sol))
+    friction = rey.friction(
+        problem,
+        sol,
+        gap(grid.faces),
+        pack.viscosity,
+        rough.phi_f(Hf),
+        rough.phi_fs(Hf, g, s1, s2),
+        rough.phi_fp(Hf, g),
+        film_fraction_shear=True,
+    )
+    contact = rey.load(grid, np.asarray(rough.asperity_pressure(Hn, pack.asperity)))
+    return LandFilm(grid, problem, sol, rey.load(grid, sol.p, p_back), contact, friction)
+
+
+# --------------------------------------------------------------------------- #
+# One ring over a time series
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class RingFilm:
+    """One ring over the steps of a time series (per ring, whole circumference).
+
+    min_film : ``h_m`` [m]; film_rate : ``dh_m/dt`` [m/s]
+    hydro_force : ``2 pi R sum integral (p - p_back) dz`` [N]
+    contact_force : ``2 pi R integral P_c dz`` [N]
+    friction : friction force on the piston along ``+Y`` (towards the crank, the sign
+        of ``gas_force``) [N]: negative while the piston moves down
+    power : ``|friction * dY/dt|`` [W]
+    cycles, residual : film cycles taken and the last relative change of the trace
+    balance_residual : largest radial-balance residual accepted, over the load scale
+    iterations : largest number of balance iterations in one step
+    """
+
+    min_film: np.ndarray
+    film_rate: np.ndarray
+    hydro_force: np.ndarray
+    contact_force: np.ndarray
+    friction: np.ndarray
+    power: np.ndarray
+    cycles: int
+    residual: float
+    balance_residual: float
+    iterations: int
+
+    @property
+    def contact_share(self) -> np.ndarray:
+        """Share of the radial load carried by the asperities [-]:
+        ``F_c / (F_c + max(F_h, 0))``."""
+        fc = self.contact_force
+        return fc / np.maximum(fc + np.maximum(self.hydro_force, 0.0), 1e-300)
+
+
+def _back_pressure(mode: str, above: np.ndarray, below: np.ndarray) -> np.ndarray:
+    if mode == "above":
+        return above.copy()
+    if mode == "below":
+        return below.copy()
+    return np.maximum(above, below)
+
+
+def _ring_arrays(ring: Ring, nodes: int):
+    """Profile drops at nodes and faces, node widths and face spacings, ``(L, ...)``."""
+    nl = len(ring.lands)
+    dn = np.empty((nl, nodes))
+    df = np.empty((nl, nodes - 1))
+    wn = np.empty((nl, nodes))
+    dz = np.empty((nl, nodes - 1))
+    for j, land in enumerate(ring.lands):
+        g = land_grid(land, nodes)
+        dn[j] = land.profile.drop(g.nodes, land.width)
+        df[j] = land.profile.drop(g.faces, land.width)
+        wn[j] = g.widths
+        dz[j] = g.spacing
+    return dn, df, wn, dz
+
+
+def ring_film(
+    ring: Ring,
+    pack: RingPack,
+    bore: float,
+    speed: np.ndarray,
+    p_above: np.ndarray,
+    p_below: np.ndarray,
+    dt: float,
+    numerics: RingNumerics = DEFAULT_NUMERICS,
+    periodic: bool = True,
+    h_start: float | None = None,
+) -> RingFilm:
+    """One ring's film over a time series of piston speed and gas pressures.
+
+    Parameters
+    ----------
+    ring, pack : the ring and its pack (lubricant, surfaces, oil supply)
+    bore : cylinder bore [m]
+    speed : piston velocity ``dY/dt`` at each step [m/s] (+ towards the crank)
+    p_above, p_below : gas pressure on the head side and the crank side [Pa]
+    dt : time step [s]
+    numerics : :class:`RingNumerics`
+    periodic : the series is one cycle: repeat it until the film repeats. Otherwise
+        march once from ``h_start`` (default: the steady film of the first step)
+    h_start : minimum film before the first step [m] (not periodic only)
+
+    Raises :class:`~solver.components.ConvergenceError` where the radial balance or
+    the cycle does not converge.
+    """
+    numerics.validate()
+    ring.validate("ring")
+    speed = np.ascontiguousarray(speed, float)
+    p_above = np.ascontiguousarray(p_above, float)
+    p_below = np.ascontiguousarray(p_below, float)
+    n = speed.size
+    if p_above.shape != (n,) or p_below.shape != (n,) or n < 3:
+        raise InputError("p_above, p_below", (p_above.shape, p_below.shape), f"({n},), n >= 3")
+    if not (np.all(np.isfinite(speed)) and np.all(np.isfinite(p_above + p_below))):
+        raise InputError("speed, pressures", "non-finite", "finite")
+    if not (math.isfinite(bore) and bore > 0.0 and math.isfinite(dt) and dt > 0.0):
+        raise InputError("bore, dt", (bore, dt), "> 0")
+    nl = len(ring.lands)
+    p_back = _back_pressure(ring.back_pressure, p_above, p_below)
+    pa = np.empty((nl, n))
+    pb = np.empty((nl, n))
+    for j in range(nl):
+        pa[j] = p_above if j == 0 else p_back
+        pb[j] = p_below if j == nl - 1 else p_back
+    dn, df, wn, dz = _ring_arrays(ring, numerics.nodes_per_land)
+    tab, lnh0, inv = _pack_tables(pack)
+    radius = 0.5 * bore
+    load = ring.tension / radius  # b p_TE, per unit circumference
+    model = 0 if numerics.cavitation == "reynolds" else 1
+    h_oil = -1.0 if pack.oil_film is None else float(pack.oil_film)
+    bounds = (math.log(numerics.min_film), math.log(numerics.max_film))
+    u = -speed  # the liner's speed in the ring's frame, along +z
+
+    def march(sl: slice, hist: np.ndarray, steady: bool, out: np.ndarray, cycle: int):
+        status, step, res, it = _ring_march(
+            u[sl], pa[:, sl], pb[:, sl], p_back[sl], dt, load, dn, df, wn, dz, tab, lnh0,
+            inv, pack.sigma, pack.viscosity, pack.boundary_friction, h_oil, model, hist,
+            steady, numerics.balance_tol, numerics.film_tol, numerics.max_balance_iter,
+            bounds[0], bounds[1], out,
+        )  # fmt: skip
+        if not status and res > numerics.jump_tol:
+            status = 4
+            step = int(np.argmax(np.abs(out[6])))
+        if status:
+            k = step + (sl.start or 0)
+            where = f"near crank angle {k * 720.0 / n:.1f} deg" if periodic else f"at step {k}"
+            raise ConvergenceError(
+                f"ring {ring.name!r}: radial balance {_MARCH_TEXT.get(status, status)} {where} "
+                f"(cycle {cycle}, residual {res:.2e})"
+            )
+        return res, it
+
+    out = np.empty((7, n))
+    if periodic:
+        # spin-up over the last quarter of the cycle from the steady film: the film
+        # forgets its start well within that, so two cycles usually close the loop
+        k0 = n - max(n // 4, 2)
+        spin = np.empty((7, n - k0))
+        march(slice(k0, n), np.full(2, math.log(1e-6)), True, spin, 0)
+        hist = np.log(np.array([spin[0, -1], spin[0, -2]]))
+        steady = False
+    else:
+        steady = h_start is None
+        hist = np.full(2, math.log(h_start if h_start is not None else 1e-6))
+    prev_h = None
+    cycles = 0
+    residual = math.inf
+    worst = 0.0
+    iters = 0
+    for cycle in range(1, (numerics.max_cycles if periodic else 1) + 1):
+        res, it = march(slice(0, n), hist, steady, out, cycle)
+        worst = max(worst, res)
+        iters = max(iters, it)
+        cycles = cycle
+        h = out[0]
+        if not periodic:
+            residual = 0.0
+            break
+        if prev_h is not None:
+            residual = float(np.max(np.abs(h - prev_h) / h))
+            if residual <= numerics.cycle_tol:
+                break
+        prev_h = h.copy()
+        hist = np.log(np.array([out[0, -1], out[0, -2]]))
+    else:
+        raise ConvergenceError(
+            f"ring {ring.name!r}: the film did not repeat within {numerics.max_cycles} cycles "
+            f"(last change {residual:.2e}, tolerance {numerics.cycle_tol:.1e})"
+        )
+    circ = 2.0 * math.pi * radius
+    friction = -circ * (out[4] + out[5])  # on the piston, along +Y
+    return RingFilm(
+        min_film=out[0].copy(),
+        film_rate=out[1].copy(),
+        hydro_force=circ * out[2],
+        contact_force=circ * out[3],
+        friction=friction,
+        power=np.abs(friction * speed),
+        cycles=cycles,
+        residual=residual,
+        balance_residual=worst,
+        iterations=iters,
+    )
+
+
+# --------------------------------------------------------------------------- #
+# The ring pack over the cycle
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class RingPackSolution:
+    """The ring pack over one cycle.
+
+    films : one :class:`RingFilm` per ring
+    labyrinth : the gas state (:class:`solver.blowby.Labyrinth`)
+    p_above, p_below : gas pressure on each ring's two sides ``(n_rings, n)`` [Pa]
+    power : ring-pack friction power [W]
+    """
+
+    films: tuple[RingFilm, ...]
+    labyrinth: blowby.Labyrinth
+    p_above: np.ndarray
+    p_below: np.ndarray
+    power: np.ndarray
+
+    @property
+    def blowby(self) -> np.ndarray:
+        return self.labyrinth.blowby
+
+
+def solve_ring_pack(
+    state: CrankTrainState,
+    params: RingPack = PAPER_L4_RINGS,
+    numerics: RingNumerics = DEFAULT_NUMERICS,
+) -> RingPackSolution:
+    """Gas pressures and blow-by (labyrinth), then every ring's film over the cycle."""
+    params.validate()
+    numerics.validate()
+    dt = state.step / state.kin.omega
+    p_cyl = np.asarray(state.pressure, float)
+    p_cc = float(state.crankcase_pressure)
+    lab = blowby.solve_labyrinth(
+        p_cyl,
+        p_cc,
+        [r.gap_area for r in params.rings],
+        params.land_volumes,
+        dt,
+        cd=params.discharge_coefficient,
+        gas_constant=params.gas_constant,
+        temperature=params.gas_temperature,
+        kappa=params.kappa,
+        tol=numerics.blowby_tol,
+        max_cycles=numerics.max_blowby_cycles,
+    )
+    chain = np.vstack([p_cyl, lab.pressures, np.full(p_cyl.size, p_cc)])
+    films = tuple(
+        ring_film(ring, params, state.geom.bore, state.kin.Yd, chain[i], chain[i + 1], dt, numerics)
+        for i, ring in enumerate(params.rings)
+    )
+    power = np.sum([f.power for f in films], axis=0)
+    return RingPackSolution(films, lab, chain[:-1].copy(), chain[1:].copy(), power)
+
+
+def solve_rings(
+    state: CrankTrainState,
+    params: RingPack = PAPER_L4_RINGS,
+    numerics: RingNumerics = DEFAULT_NUMERICS,
+) -> ComponentResult:
+    """The ring pack as a component (:mod:`solver.components`).
+
+    Series: ``ring{i}_min_film``, ``ring{i}_friction`` (on the piston, + towards the
+    crank), ``ring{i}_power``, ``rings_power``, ``blowby`` (mass flow past the last
+    ring into the crankcase), ``land{k}_pressure``. ``power_loss`` is the cycle mean
+    of the ring-pack power of one cylinder, ``friction_work`` its integral over the
+    cycle. ``extras["blowby_l_min"]``: the cycle-mean blow-by of **one cylinder** in
+    litres per minute at 1 bar and 20 °C (times the cylinder count for the engine).
+    """
+    sol = solve_ring_pack(state, params, numerics)
+    series: dict[str, np.ndarray] = {}
+    for i, film in enumerate(sol.films, start=1):
+        series[f"ring{i}_min_film"] = film.min_film
+        series[f"ring{i}_friction"] = film.friction
+        series[f"ring{i}_power"] = film.power
+    series["rings_power"] = sol.power
+    series["blowby"] = sol.blowby.copy()
+    for k in range(sol.labyrinth.pressures.shape[0]):
+        series[f"land{k + 1}_pressure"] = sol.labyrinth.pressures[k].copy()
+    power = float(np.mean(sol.power))
+    lpm = float(np.mean(sol.blowby)) / blowby.STANDARD_DENSITY * 60e3
+    return ComponentResult(
+        name="rings",
+        series=series,
+        power_loss=power,
+        friction_work=power * state.cycle_time,
+        extras={"blowby_l_min": lpm},
+        convergence={
+            "cycles": float(max(f.cycles for f in sol.films)),
+            "residual": float(max(f.residual for f in sol.films)),
+            "balance_residual": float(max(f.balance_residual for f in sol.films)),
+            "balance_iterations": float(max(f.iterations for f in sol.films)),
+            "blowby_cycles": float(sol.labyrinth.cycles),
+            "blowby_residual": float(sol.labyrinth.residual),
+        },
+    )
+
+
+def rings_component(state: CrankTrainState, case) -> ComponentResult:
+    """Adapter for :data:`solver.case.COMPONENT_SOLVERS`: the engine's ring pack
+    (``case.engine.rings``, default :data:`PAPER_L4_RINGS`) with default numerics."""
+    return solve_rings(state, case.engine.rings or PAPER_L4_RINGS)
+
+
+def warm() -> None:
+    """Compile (or load from the cache) the ring and blow-by kernels on a tiny case."""
+    n = 8
+    speed = np.linspace(-5.0, 5.0, n)
+    ring = PAPER_L4_RINGS.rings[2]
+    ring_film(ring, PAPER_L4_RINGS, 0.0755, speed, np.full(n, 2e5), np.full(n, 1e5), 1e-4,
+              RingNumerics(nodes_per_land=9), periodic=False)  # fmt: skip
+    blowby.solve_labyrinth(np.full(n, 2e5), 1e5, [1e-7, 1e-7], [1e-6], 1e-2, cd=0.6,
+                           gas_constant=287.0, temperature=400.0, kappa=1.35)  # fmt: skip
+
+
+# --------------------------------------------------------------------------- #
+# numba kernels (to move into solver/lubrication/kernels.py)
+#
+# Plain references: the land's film through solver.lubrication.reynolds is
+# :func:`land_film` (same grid, same finite volumes, the exact roughness functions
+# instead of the tables); tests/solver/test_rings.py holds the two together.
+# --------------------------------------------------------------------------- #
+
+_MARCH_TEXT = {
+    1: "did not converge",
+    2: "found no film below max_film (the gas lifts the ring)",
+    3: "found no film above min_film (the asperities cannot carry the load)",
+    4: "jumps across zero by more than jump_tol",
+}
+_MARCH_TEXT.update(
+    {
+        10 + code: f"failed in the Reynolds kernel: {text}"
+        for code, text in kernels.STATUS_TEXT.items()
+    }
+)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _locate(lnh0, inv, n, H):
+    s = (math.log(H) - lnh0) * inv
+    if s <= 0.0:
+        return 0, 0.0
+    if s >= n - 1:
+        return n - 2, 1.0
+    i = int(s)
+    return i, s - i
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _at(tab, row, i, f):
+    return tab[row, i] + f * (tab[row, i + 1] - tab[row, i])
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _land_solve(
+    h, hdot, u, pa, pb, pback, dn, df, wn, dz, tab, lnh0, inv, sigma, eta, h_oil, model,
+    act, theta, p, a, c,
+):  # fmt: skip
+    """Solve one land at minimum film ``h``: fills ``p`` (absolute), ``theta``,
+    ``act`` (cavitated, warm start in and out), face conductances over spacing ``a``
+    and contents ``c``. Returns ``(load, contact, status)``.
+
+    Same finite volumes as :func:`solver.lubrication.reynolds.film_1d` and
+    ``_stencil_1d``; the Reynolds LCP and the mass-conserving problem are solved by
+    the kernels of :mod:`solver.lubrication.kernels`. A starved inlet under the
+    Reynolds model: from either edge up to the meniscus (where the full film's
+    Couette content ``h_T + sigma phi_s`` equals twice the available film, by linear
+    interpolation between nodes) the nodes are dry at that edge's gas pressure, and
+    the face that holds a meniscus conducts over its wetted part only (the inlet one
+    carrying the oil layer ``U h_oil`` in), so that the load varies continuously as
+    the menisci cross the nodes. Mass-conserving model: the inlet film fraction
+    ``2 h_oil / C``.
+    """
+    n = dn.shape[0]
+    nt = tab.shape[1]
+    pc = min(pa, pb)
+    for j in range(n - 1):
+        hf = h + df[j]
+        i, f = _locate(lnh0, inv, nt, hf / sigma)
+        a[j] = _at(tab, PHI_Z, i, f) * hf**3 / (12.0 * eta) / dz[j]
+        c[j] = hf + sigma * (_at(tab, F1, i, f) + _at(tab, PHI_S, i, f))
+    fixed = np.zeros(n, dtype=np.bool_)
+    dry = np.zeros(n, dtype=np.bool_)
+    pfix = np.zeros(n)
+    wet = np.zeros(n)  # film fraction of a dry node: its downstream face's wetted part
+    fixed[0] = True
+    fixed[n - 1] = True
+    pfix[0] = pa - pc
+    pfix[n - 1] = pb - pc
+    theta_in = 1.0
+    if h_oil > 0.0:
+        # the Couette content a full film carries at each node, against the liner's
+        # oil layer: it carries U h_oil, a full film U/2 C, so wet where C <= 2 h_oil
+        h2 = 2.0 * h_oil
+        cn = np.empty(n)
+        for k in range(n):
+            hn = h + dn[k]
+            i, f = _locate(lnh0, inv, nt, hn / sigma)
+            cn[k] = hn + sigma * (_at(tab, F1, i, f) + _at(tab, PHI_S, i, f))
+        if model == 0:
+            kc = 0  # the crown node
+            for k in range(n):
+                if dn[k] < dn[kc]:
+                    kc = k
+            # from each edge towards the crown the nodes a full film cannot reach are
+            # dry at that edge's gas pressure (inlet: no oil arrives; outlet: the
+            # starved film has ruptured and the gas fills the gap)
+            k = 0
+            while k < kc and cn[k] > h2:
+                fixed[k] = True
+                dry[k] = True
+                pfix[k] = pa - pc
+                k += 1
+            if 0 < k and cn[k] <= h2:  # meniscus between k - 1 and k, t dz before k
+                t = max((h2 - cn[k]) / (cn[k - 1] - cn[k]), 1e-9)
+                a[k - 1] /= t
+                wet[k - 1] = t
+                if u > 0.0:  # the liner's layer comes in; a full face at t = 1
+                    c[k - 1] = t * c[k - 1] + (1.0 - t) * h2
+            k = n - 1
+            while k > kc and cn[k] > h2:
+                fixed[k] = True
+                dry[k] = True
+                pfix[k] = pb - pc
+                k -= 1
+            if k < n - 1 and cn[k] <= h2:  # meniscus between k and k + 1
+                t = max((h2 - cn[k]) / (cn[k + 1] - cn[k]), 1e-9)
+                a[k] /= t
+                wet[k + 1] = t
+                if u < 0.0:
+                    c[k] = t * c[k] + (1.0 - t) * h2
+            if cn[kc] > h2:  # the whole land is dry: the crown at the inlet side's gas
+                fixed[kc] = True
+                dry[kc] = True
+                pfix[kc] = (pa if u >= 0.0 else pb) - pc
+        else:
+            theta_in = min(1.0, h2 / (cn[0] if u >= 0.0 else cn[n - 1]))
+    lo = np.empty(n)
+    di = np.empty(n)
+    up = np.empty(n)
+    rhs = np.empty(n)
+    g = np.empty(n)
+    fw = np.zeros(n)
+    fe = np.zeros(n)
+    aw = np.zeros(n)
+    ae = np.zeros(n)
+    contact = 0.0
+    for k in range(n):
+        hn = h + dn[k]
+        i, f = _locate(lnh0, inv, nt, hn / sigma)
+        g[k] = _at(tab, SLOPE, i, f) * hdot * wn[k]
+        if i < nt - 2 or f < 1.0:
+            contact += math.exp(_at(tab, LN_PC, i, f)) * wn[k]
+        if k < n - 1:
+            ae[k] = a[k]
+            fe[k] = 0.5 * u * c[k]
+        if k > 0:
+            aw[k] = a[k - 1]
+            fw[k] = fe[k - 1]
+    for k in range(n):
+        lo[k] = -aw[k]
+        up[k] = -ae[k]
+        di[k] = aw[k] + ae[k]
+        rhs[k] = -(fe[k] - fw[k]) - g[k]
+    if model == 0:
+        pp, act2, _, status = kernels.lcp_tridiag(lo, di, up, rhs, fixed, pfix, False, act, n + 10)
+        if status != 0:
+            return 0.0, contact, status
+        for k in range(n):
+            act[k] = act2[k]
+            p[k] = (0.0 if act2[k] else pp[k]) + pc
+            theta[k] = wet[k] if dry[k] else 1.0
+    else:
+        yfix = np.zeros(n)
+        if u >= 0.0:
+            yfix[0] = theta_in - 1.0
+        else:
+            yfix[n - 1] = theta_in - 1.0
+        pp, th, cav, _, status = kernels.mass_conserving_tridiag(
+            aw, ae, di, fw, fe, g, rhs, u >= 0.0, fixed, pfix, yfix, False, act, n + 10
+        )
+        if status != 0:
+            # the warm cavitated set failed (one a closing squeeze film without
+            # sliding cannot keep, or a far move of a starved inlet): start cold,
+            # from the full film, then from the Reynolds set as
+            # solver.lubrication.reynolds does
+            act[:] = False
+            pp, th, cav, _, status = kernels.mass_conserving_tridiag(
+                aw, ae, di, fw, fe, g, rhs, u >= 0.0, fixed, pfix, yfix, False, act, n + 10
+            )
+        if status != 0:
+            _, act2, _, status = kernels.lcp_tridiag(
+                lo, di, up, rhs, fixed, pfix, False, act, n + 10
+            )
+            if status != 0:
+                return 0.0, contact, status
+            pp, th, cav, _, status = kernels.mass_conserving_tridiag(
+                aw, ae, di, fw, fe, g, rhs, u >= 0.0, fixed, pfix, yfix, False, act2, n + 10
+            )
+        if status != 0:
+            return 0.0, contact, status
+        for k in range(n):
+            act[k] = cav[k]
+            p[k] = pp[k] + pc
+            theta[k] = th[k]
+    load = 0.0
+    for k in range(n):
+        load += (p[k] - pback) * wn[k]
+    return load, contact, 0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _land_friction(h, u, dn, df, dz, tab, lnh0, inv, sigma, eta, model, act, theta, p, a, c):
+    """Hydrodynamic shear on the liner along ``+z`` per unit circumference [N/m]
+    at the solution left by :func:`_land_solve` (film fraction swept in the
+    ruptured zone for the Reynolds model, as :func:`reynolds_film_fraction`)."""
+    n = dn.shape[0]
+    nt = tab.shape[1]
+    if model == 0 and u != 0.0:
+        if u > 0.0:
+            for k in range(1, n):
+                if act[k]:
+                    q = 0.5 * u * c[k - 1] * theta[k - 1] - a[k - 1] * (p[k] - p[k - 1])
+                    if k < n - 1:
+                        theta[k] = min(1.0, max(q, 0.0) / (0.5 * u * c[k]))
+        else:
+            for k in range(n - 2, -1, -1):
+                if act[k]:
+                    q = 0.5 * (-u) * c[k] * theta[k + 1] - a[k] * (p[k] - p[k + 1])
+                    if k > 0:
+                        theta[k] = min(1.0, max(q, 0.0) / (0.5 * (-u) * c[k - 1]))
+    total = 0.0
+    for j in range(n - 1):
+        hf = h + df[j]
+        i, f = _locate(lnh0, inv, nt, hf / sigma)
+        th = theta[j] if u >= 0.0 else theta[j + 1]
+        couette = -eta * u / hf * (_at(tab, PHI_F, i, f) + _at(tab, PHI_FS, i, f)) * th
+        total += couette * dz[j] - _at(tab, PHI_FP, i, f) * 0.5 * hf * (p[j + 1] - p[j])
+    return total
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _ring_balance(
+    x, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0, inv, sigma,
+    eta, h_oil, model, act, theta, p, a, c,
+):  # fmt: skip
+    """Radial-balance residual of the ring at ``h_m = exp(x)`` (step ``k``),
+    normalised by the load scale; returns ``(r, hdot, hydro, contact, status)``."""
+    h = math.exp(x)
+    hdot = 0.0 if steady else (3.0 * h - 4.0 * h1 + h2) / (2.0 * dt)
+    hydro = 0.0
+    contact = 0.0
+    scale = load
+    for j in range(dn.shape[0]):
+        fl, fc, st = _land_solve(
+            h, hdot, u, pa[j, k], pb[j, k], pback[k], dn[j], df[j], wn[j], dz[j], tab, lnh0,
+            inv, sigma, eta, h_oil, model, act[j], theta[j], p[j], a[j], c[j],
+        )  # fmt: skip
+        if st != 0:
+            return 0.0, hdot, hydro, contact, st
+        hydro += fl
+        contact += fc
+        scale += abs(pa[j, k] - pb[j, k]) * np.sum(wn[j])
+    return (hydro + contact - load) / scale, hdot, hydro, contact, 0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _ring_march(
+    u_arr, pa, pb, pback, dt, load, dn, df, wn, dz, tab, lnh0, inv, sigma, eta, mu_f, h_oil,
+    model, hist, steady_first, tol, xtol, max_iter, x_lo, x_hi, out,
+):  # fmt: skip
+    """March one ring over the steps of ``u_arr`` (liner speed in the ring frame).
+
+    ``hist`` holds ``ln h_m`` at the two steps before the first. ``out`` rows:
+    ``h_m, dh_m/dt, hydro, contact, shear friction, boundary friction, spare``
+    (forces per unit circumference, frictions on the liner along ``+z``).
+    Returns ``(status, step, worst residual, most iterations)``: status 0 ok,
+    1 no convergence, 2 no film below ``x_hi``, 3 none above ``x_lo``, ``10 +`` a
+    Reynolds kernel status.
+    """
+    nl, n = dn.shape
+    nsteps = u_arr.shape[0]
+    act = np.zeros((nl, n), dtype=np.bool_)
+    theta = np.ones((nl, n))
+    p = np.zeros((nl, n))
+    a = np.zeros((nl, n - 1))
+    c = np.zeros((nl, n - 1))
+    x1 = hist[0]
+    x2 = hist[1]
+    slope = -2.0
+    worst = 0.0
+    most = 0
+    for k in range(nsteps):
+        u = u_arr[k]
+        steady = steady_first and k == 0
+        h1 = math.exp(x1)
+        h2 = math.exp(x2)
+        x = x1 if steady else min(max(2.0 * x1 - x2, x_lo), x_hi)
+        r, hdot, hydro, contact, st = _ring_balance(
+            x, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0, inv,
+            sigma, eta, h_oil, model, act, theta, p, a, c,
+        )  # fmt: skip
+        if st != 0:
+            return 10 + st, k, 0.0, most
+        xa = x_lo
+        xb = x_hi
+        have_a = False  # a point with r > 0 (film too thin)
+        have_b = False  # a point with r < 0
+        if r > 0.0:
+            xa, have_a = x, True
+        elif r < 0.0:
+            xb, have_b = x, True
+        it = 0
+        done = abs(r) <= tol
+        width1 = np.inf  # the bracket's width one iteration ago
+        while not done:
+            it += 1
+            if it > max_iter:
+                return 1, k, abs(r), it
+            s = slope if slope < 0.0 else -2.0
+            dx = -r / s
+            dx = min(max(dx, -1.0), 1.0)
+            xn = x + dx
+            if have_a and have_b:
+                width = xb - xa
+                # bisect when the step leaves the bracket or the last one did not
+                # halve it (a steep or broken residual: the starved inlet)
+                if not (xa < xn < xb) or width > 0.5 * width1:
+                    xn = 0.5 * (xa + xb)
+                width1 = width
+            else:
+                if xn <= x_lo:
+                    if x <= x_lo:
+                        return 3, k, abs(r), it
+                    xn = x_lo
+                if xn >= x_hi:
+                    if x >= x_hi:
+                        return 2, k, abs(r), it
+                    xn = x_hi
+            rn, hdot, hydro, contact, st = _ring_balance(
+                xn, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0,
+                inv, sigma, eta, h_oil, model, act, theta, p, a, c,
+            )  # fmt: skip
+            if st != 0:
+                return 10 + st, k, abs(r), it
+            if xn != x:
+                sn = (rn - r) / (xn - x)
+                if sn < 0.0:
+                    slope = sn
+            x = xn
+            r = rn
+            if r > 0.0:
+                xa, have_a = x, True
+            elif r < 0.0:
+                xb, have_b = x, True
+            if abs(r) <= tol:
+                done = True
+            elif have_a and have_b and xb - xa <= xtol:
+                done = True
+        worst = max(worst, abs(r))
+        most = max(most, it)
+        h = math.exp(x)
+        shear = 0.0
+        for j in range(nl):
+            shear += _land_friction(
+                h, u, dn[j], df[j], dz[j], tab, lnh0, inv, sigma, eta, model, act[j], theta[j],
+                p[j], a[j], c[j],
+            )  # fmt: skip
+        out[0, k] = h
+        out[1, k] = hdot
+        out[2, k] = hydro
+        out[3, k] = contact
+        out[4, k] = shear
+        out[5, k] = -mu_f * contact * (1.0 if u > 0.0 else (-1.0 if u < 0.0 else 0.0))
+        out[6, k] = r
+        if steady:
+            x2 = x
+        else:
+            x2 = x1
+        x1 = x
+    return 0, nsteps, worst, most
