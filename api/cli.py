@@ -56,6 +56,7 @@ def _solve(args: argparse.Namespace) -> int:
 
 
 def _presets(args: argparse.Namespace) -> int:
+    from solver.bearings import BEARINGS_DEFAULTS
     from solver.presets import ENGINES, defaults_markdown, load_presets_markdown
     from solver.rings import RINGS_DEFAULTS
 
@@ -66,6 +67,8 @@ def _presets(args: argparse.Namespace) -> int:
     print(defaults_markdown())
     print("\n## Ring pack\n")
     print(defaults_markdown(RINGS_DEFAULTS))
+    print("\n## Engine bearings\n")
+    print(defaults_markdown(BEARINGS_DEFAULTS))
     print("\n## Load presets\n")
     print(load_presets_markdown())
     return 0

@@ -9,6 +9,10 @@ presets     the built-in engine ``paper-l4-1.5``, the load presets, the defaults
 kinematics  piston and rod kinematics with crank and pin offset, dead centres, feasibility
 pressure    cylinder pressure: measured trace (periodic spline) or single-zone Wiebe model
 dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
+components  the contract between the crank train and the lubricated components
+rings       ring pack: per-ring 1-D films, radial balance, friction (with blowby: the labyrinth)
+bearings    con-rod and main bearings: FD orbits (with mobility: Booker's method, its maps)
+lubrication Reynolds solvers, cavitation, flow factors, asperity contact, steady journal
 result      named series with units and their export, the summary
 case        ``run_case``: the one entry point the workers call
 """

@@ -15,6 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from solver.bearings import bearings_component
 from solver.components import ComponentResult, CrankTrainState
 from solver.dynamics import cylinder_forces, main_bearing_loads
 from solver.kinematics import crank_geometry, cylinder_volume, kinematics
@@ -23,13 +24,16 @@ from solver.pressure import cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import rings_component
 
-SOLVER_VERSION = "0.2.0"
+SOLVER_VERSION = "0.3.0"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
 ComponentSolver = Callable[[CrankTrainState, Case], ComponentResult]
 
-COMPONENT_SOLVERS: dict[str, ComponentSolver] = {"rings": rings_component}
+COMPONENT_SOLVERS: dict[str, ComponentSolver] = {
+    "rings": rings_component,
+    "bearings": bearings_component,
+}
 """The lubricated components this version solves, in the order they are solved.
 A component registers here when it is built; its name then joins
 :data:`solver.params.BUILT_COMPONENTS`."""
@@ -145,7 +149,8 @@ def _load_summary(magnitude: np.ndarray) -> BearingLoadSummary:
 
 def warm() -> float:
     """Run one small case so that every compiled kernel is built (or loaded from the
-    numba cache) before a worker takes jobs; returns the seconds it took."""
+    numba cache), and the bearings' mobility maps tabulated (or loaded from their
+    disk cache), before a worker takes jobs; returns the seconds it took."""
     from solver import rings
     from solver.lubrication import reynolds
     from solver.params import OperatingPoint, Options

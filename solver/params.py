@@ -18,10 +18,11 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
 if TYPE_CHECKING:
+    from solver.bearings import EngineBearings
     from solver.rings import RingPack
 
 Component = Literal["skirt", "rings", "bearings"]
-BUILT_COMPONENTS: tuple[Component, ...] = ("rings",)
+BUILT_COMPONENTS: tuple[Component, ...] = ("rings", "bearings")
 """Components whose lubrication models exist in this solver version."""
 KNOWN_COMPONENTS: tuple[Component, ...] = ("skirt", "rings", "bearings")
 
@@ -160,6 +161,9 @@ class Engine:
     main_bearing: JournalBearingGeometry
     rings: RingPack | None = None
     """The ring pack; None: the rings component uses its built-in default."""
+    bearings: EngineBearings | None = None
+    """Clearances, viscosities and journal masses of the con-rod and main bearings;
+    None: the engine's bearing sizes with the defaults of ``solver.bearings``."""
 
 
 @dataclass(frozen=True)

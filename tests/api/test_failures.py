@@ -84,7 +84,10 @@ async def test_cancel_a_running_case_discards_its_result(
 
 async def test_cancel_a_queued_case(fclient: httpx.AsyncClient) -> None:
     busy = await fclient.post(
-        "/v1/cases", json=case_body(crank_offset_mm=faulty.SLOW, options={"crank_step_deg": 2})
+        "/v1/cases",
+        json=case_body(
+            crank_offset_mm=faulty.SLOW, options={"crank_step_deg": 2, "components": []}
+        ),
     )
     queued = await fclient.post("/v1/cases", json=case_body(crank_offset_mm=1.5))
     assert queued.json()["status"] == "queued"
@@ -118,7 +121,10 @@ async def test_full_queue_is_503(faulty_app: FastAPI, fclient: httpx.AsyncClient
     manager._max_queue, saved = 1, manager._max_queue
     try:
         first = await fclient.post(
-            "/v1/cases", json=case_body(crank_offset_mm=faulty.SLOW, options={"crank_step_deg": 5})
+            "/v1/cases",
+            json=case_body(
+                crank_offset_mm=faulty.SLOW, options={"crank_step_deg": 5, "components": []}
+            ),
         )
         assert first.status_code == 202
         r = await fclient.post("/v1/cases", json=case_body(crank_offset_mm=5.5))

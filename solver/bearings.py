@@ -1,0 +1,1109 @@
+"""Engine journal bearings under the crank-train loads: orbits, film and friction (MODEL §8).
+
+The con-rod big end and every main bearing, full-film hydrodynamic, finite
+length, rigid and aligned. Each bearing is solved in the frame of its shell: the
+block frame for the mains (shell still), the rod frame for the big end (the shell
+turns with the rod at ``-beta_d`` about ``+z``; the crank pin turns at ``omega``).
+The state is the journal-centre eccentricity vector ``e = (e_x, e_y)`` over the
+radial clearance ``c`` in that frame, ``epsilon = |e|``, attitude ``psi`` its angle
+from the frame's ``+x`` axis towards ``+y``: the journal sits towards ``psi``, where
+the film is thinnest, ``h_min = c (1 - epsilon)``.
+
+**Film.** In the line-of-centres frame, ``theta`` measured from the thickest film
+(``psi + pi``) in the ``+z`` sense, ``h = c (1 + epsilon cos theta)`` and the
+Reynolds equation depends on the motion only through the squeeze velocity of the
+journal centre relative to a frame turning at the mean surface speed
+``(w_j + w_b)/2`` (Booker 1965, J. Basic Eng. 87:537):
+
+.. math:: \\nabla\\cdot\\Big(\\frac{h^3}{12\\eta}\\nabla p\\Big) = u_r\\cos\\theta
+          + u_t\\sin\\theta, \\qquad
+          \\mathbf u = c\\,\\dot{\\mathbf e} - c\\,\\frac{w_j + w_b}{2}\\,\\hat z
+          \\times \\mathbf e
+
+(``u_r = c eps_dot``, ``u_t = c eps (psi_dot - (w_j + w_b)/2)``; a steady journal has
+``u_t = -c eps w_j / 2``: Booker's effective speed ``w_j + w_b - 2 psi_dot`` is
+``-2 u_t/(c eps)``). It is solved by the project's 2-D kernel
+(:mod:`solver.lubrication.reynolds`) on half the width (symmetry at the mid-plane,
+ambient pressure at the edge), periodic round the journal, with Reynolds
+(Swift-Stieber) cavitation at ambient pressure, on a grid fixed to the line of
+centres and refined towards the thinnest film (``theta = s + k sin s``, ``s``
+uniform). With ambient and cavitation pressure equal the pressure is positively
+homogeneous of degree one in ``u``: on a fixed cavitated set it is linear, and
+:func:`~solver.lubrication.reynolds.superpose` gives the force Jacobian
+``dF/du`` without finite differences.
+
+**Journal motion** (the paper's Eqs. 5-6 in Cartesian form, film force ``F`` on the
+journal, load ``W`` of the journal on the shell, ``Omega`` the shell frame's
+angular speed):
+
+.. math:: m_j c\\,(\\ddot{\\mathbf e} + 2\\Omega\\hat z\\times\\dot{\\mathbf e}
+          + \\dot\\Omega\\hat z\\times\\mathbf e - \\Omega^2\\mathbf e)
+          = \\mathbf F(\\mathbf e, \\mathbf u) + \\mathbf W
+
+Two methods (``BearingNumerics.method``):
+
+* ``"fd"``: variable-step BDF2 (A-stable, error-controlled by Milne's device on
+  the eccentricity, weighted by ``1/(1 - epsilon)`` so that the minimum film is
+  held to a relative tolerance), each step a Newton iteration on ``e`` whose
+  residual is a Reynolds solve (PSOR, warm-started); the journal mass enters
+  implicitly. The Newton matrix comes from the mobility map of the same film, or
+  exactly from the superposition where that stops contracting; it sets how fast
+  Newton converges, not where. The first cycle starts from the mobility orbit
+  (``fd_start``), which only shortens the transient. Later cycles retrace the first
+  one's crank angles, and the orbit counts as repeated once ``e`` agrees with the
+  previous cycle's within ``orbit_tol`` at three angles running.
+* ``"mobility"``: Booker's quasi-static mobility method: ``u`` from a finite-bearing
+  mobility map ``u = W c^3 / (eta R^4) M(epsilon, load angle)`` tabulated once from
+  the same finite-difference film (:mod:`solver.mobility`, cached on disk), the
+  same equation of motion stepped by fixed-step BDF2 in a compiled kernel, whole
+  cycles from the centred journal until ``e`` repeats within ``orbit_tol`` at every
+  crank angle.
+
+**Friction.** The torque that resists the journal's rotation relative to the shell
+(``w_rel = w_j - w_b``), Couette over the full film (the cavitated zone shears
+too, as in :mod:`solver.lubrication.journal`) plus the pressure-gradient term of
+the kernels' :func:`~solver.lubrication.reynolds.friction`:
+
+.. math:: T = \\int \\frac{\\eta\\, w_{rel} R^2}{h} dA + \\int \\frac{h}{2}
+          \\frac{\\partial p}{\\partial \\theta} dA, \\qquad
+          P = T\\,w_{rel} + c\\,\\mathbf W\\cdot\\dot{\\mathbf e}
+
+``P`` is the power dissipated in the film (the shear work of the relative rotation
+plus the squeeze work of the load on the journal's motion, the journal's own
+inertia left out: 1e-4 of the load).
+
+Reference for the mobility method: Booker, J.F. (1965) "Dynamically loaded
+journal bearings: mobility method of solution", J. Basic Eng. 87(3):537-546;
+Booker (1971) J. Lubr. Technol. 93:168. The finite-bearing maps here are
+computed, not Goenka's (1984) curve fits, so that both methods solve the same
+discrete film and differ only by the map's interpolation.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.lubrication import reynolds as rey
+from solver.params import Default, InputError
+
+if TYPE_CHECKING:
+    from solver.params import Case, Engine
+
+__all__ = [
+    "BEARINGS_DEFAULTS",
+    "PAPER_L4_BEARINGS",
+    "Bearing",
+    "BearingDuty",
+    "BearingFilm",
+    "BearingNumerics",
+    "BearingOrbit",
+    "EngineBearings",
+    "bearing_duties",
+    "bearings_component",
+    "default_bearings",
+    "solve_bearing_orbits",
+    "solve_bearings",
+    "solve_orbit",
+]
+
+Method = Literal["fd", "mobility"]
+_Z = np.array([[0.0, -1.0], [1.0, 0.0]])
+"""``z x`` in the plane: rotates a vector by +90 deg."""
+
+
+# --------------------------------------------------------------------------- #
+# Inputs
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class Bearing:
+    """One plain journal bearing, built once per engine (SI).
+
+    diameter : journal diameter ``D`` [m]
+    width : bearing width ``B`` (the film's axial length) [m]
+    clearance : radial clearance ``C_R`` [m]
+    viscosity : effective lubricant viscosity in the film ``eta`` [Pa s]
+    journal_mass : ``m_j`` of the paper's Eqs. 5-6 [kg]
+    feed_pressure : oil supply pressure, gauge [Pa]. The film is taken as flooded
+        from the feed (Reynolds' condition reforms it at ambient pressure) and the
+        feed hole is not resolved: its pressure is under 1 % of the film pressure
+        that carries the load (Booker's mobility method makes the same assumption)
+    """
+
+    diameter: float
+    width: float
+    clearance: float
+    viscosity: float
+    journal_mass: float = 0.0
+    feed_pressure: float = 3.0e5
+
+    def __post_init__(self) -> None:
+        for name in ("diameter", "width", "clearance", "viscosity"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0.0):
+                raise InputError(name, v, "> 0")
+        if not self.clearance < 0.01 * self.diameter:
+            raise InputError(
+                "clearance",
+                self.clearance,
+                f"< 0.01 D = {0.01 * self.diameter}",
+                "the thin-film Reynolds equation needs c << R",
+            )
+        if not 0.05 <= self.width / self.diameter <= 2.0:
+            raise InputError("width", self.width, f"0.05 D .. 2 D (D = {self.diameter})")
+        if not (math.isfinite(self.journal_mass) and self.journal_mass >= 0.0):
+            raise InputError("journal_mass", self.journal_mass, ">= 0")
+        if not (math.isfinite(self.feed_pressure) and self.feed_pressure >= 0.0):
+            raise InputError("feed_pressure", self.feed_pressure, ">= 0")
+
+    @property
+    def radius(self) -> float:
+        return 0.5 * self.diameter
+
+    @property
+    def width_ratio(self) -> float:
+        """``B/D`` [-]."""
+        return self.width / self.diameter
+
+
+@dataclass(frozen=True)
+class EngineBearings:
+    """The con-rod big end (one per cylinder, all alike) and the mains, front to rear."""
+
+    conrod: Bearing
+    mains: tuple[Bearing, ...]
+
+    def named(self) -> dict[str, Bearing]:
+        """``{"conrod": ..., "main1": ..., ...}``."""
+        out = {"conrod": self.conrod}
+        out.update({f"main{j + 1}": b for j, b in enumerate(self.mains)})
+        return out
+
+
+CONROD_CLEARANCE = 20e-6
+MAIN_CLEARANCE = 20e-6
+VISCOSITY = 8.0e-3
+FEED_PRESSURE = 3.0e5
+CONROD_JOURNAL_MASS = 0.30
+MAIN_JOURNAL_MASS = 2.68
+
+
+def default_bearings(engine: Engine) -> EngineBearings:
+    """The bearings of an engine: its bearing sizes with the defaults of
+    :data:`BEARINGS_DEFAULTS`, one main more than cylinders."""
+    rod = engine.conrod_bearing
+    main = engine.main_bearing
+    n_mains = engine.crankshaft.n_cylinders + 1
+    conrod = Bearing(
+        rod.diameter, rod.width, CONROD_CLEARANCE, VISCOSITY, CONROD_JOURNAL_MASS, FEED_PRESSURE
+    )
+    mains = Bearing(
+        main.diameter, main.width, MAIN_CLEARANCE, VISCOSITY, MAIN_JOURNAL_MASS, FEED_PRESSURE
+    )
+    return EngineBearings(conrod, (mains,) * n_mains)
+
+
+PAPER_L4_BEARINGS = EngineBearings(
+    conrod=Bearing(0.045, 0.016, CONROD_CLEARANCE, VISCOSITY, CONROD_JOURNAL_MASS, FEED_PRESSURE),
+    mains=(Bearing(0.050, 0.018, MAIN_CLEARANCE, VISCOSITY, MAIN_JOURNAL_MASS, FEED_PRESSURE),) * 5,
+)
+"""The bearings of ``paper-l4-1.5``: sizes from the paper's Table 1, the rest from
+:data:`BEARINGS_DEFAULTS`."""
+
+BEARINGS_DEFAULTS: tuple[Default, ...] = (
+    Default("bearings.conrod", "45 x 16 mm", "paper Table 1"),
+    Default("bearings.mains", "5 x (50 x 18 mm)", "paper Table 1; one main more than cylinders"),
+    Default(
+        "bearings.*.clearance",
+        "20 um radial",
+        "diametral 40 um: the middle of the 0.02-0.06 mm oil clearances of passenger-car "
+        "big ends and mains of 45-55 mm (about 0.8-1 per mille of the diameter)",
+    ),
+    Default(
+        "bearings.*.viscosity",
+        "8.0 mPa s",
+        "SAE 10W-30 at a film temperature of about 105 C (9.5 mm2/s at 0.84 g/cm3); "
+        "one value per bearing, no pressure-viscosity (MODEL §5 default)",
+    ),
+    Default(
+        "bearings.*.feed_pressure",
+        "3.0 bar",
+        "main-gallery pressure at 2000 rpm; the film is taken as flooded and the feed "
+        "hole is not resolved (under 1 % of the load-carrying film pressure)",
+    ),
+    Default(
+        "bearings.conrod.journal_mass",
+        "0.30 kg",
+        "the rod's rotating share, 2/3 of 0.450 kg (paper Table 1): the big end is the "
+        "body that moves on the pin; the term is 1e-4 of the load",
+    ),
+    Default(
+        "bearings.mains.journal_mass",
+        "2.68 kg",
+        "crankshaft 13.4 kg (paper Table 1) shared by five mains",
+    ),
+    Default(
+        "bearings.numerics.eccentricity_max",
+        "0.985",
+        "film collapse: 0.3 um of film at 20 um clearance, about the composite roughness "
+        "of a ground pin on a bearing shell, where a full film (MODEL §8) ends",
+    ),
+    Default(
+        "bearings.cavitation",
+        "Reynolds (Swift-Stieber) at ambient",
+        "the paper's full-film hydrodynamic bearings (its Section 2.2); ambient pressure "
+        "at both edges",
+    ),
+)
+
+
+@dataclass(frozen=True)
+class BearingNumerics:
+    """Solver settings of the bearings (the failure policy: raise, never return
+    untrusted numbers).
+
+    method : "fd" (Reynolds at every step) or "mobility" (Booker, cached maps)
+    n_circumferential : film nodes round the journal (even)
+    n_axial : film nodes from the mid-plane to the edge (half the width)
+    grid_stretch : ``k`` of ``theta = s + k sin s``: spacing at the thinnest film
+        ``1 - k`` times the uniform one, ``1 + k`` at the thickest
+    reynolds_rtol : PSOR tolerance of each film solve (relative to its peak)
+    step_rtol : FD: local error of ``epsilon`` per step over ``1 - epsilon``
+    max_step_deg, min_step_deg : FD: crank-angle step limits [deg]
+    fd_start : FD: the state the first cycle starts from, the mobility orbit's (the
+        transient is then short) or the centred journal
+    fd_jacobian : FD: the Newton matrix of each step from the mobility map of the same
+        film (no extra solves; superposition where it stops contracting) or from the
+        superposition on every step. Either way the residual is the Reynolds film's
+    substeps : mobility: fixed BDF2 steps per output step
+    newton_tol : change of ``e`` that ends a step's Newton iteration [-]
+    max_newton : Newton iterations before a step is retried with half the step
+    orbit_tol : change of ``e`` over one cycle that counts as a repeated orbit [-]
+    max_cycles : cycles before giving up
+    eccentricity_max : eccentricity ratio beyond which the film counts as
+        collapsed (the load is not carried; a ConvergenceError with the angle)
+    map_eccentricity_points, map_angle_points, map_max_eccentricity : mobility map
+        resolution (uniform in ``-ln(1 - epsilon)`` and in the load angle) and reach
+    cache_dir : where mobility maps are kept; None for the user cache directory
+        (``$DESAXE_CACHE_DIR`` or ``$XDG_CACHE_HOME/desaxe`` or ``~/.cache/desaxe``)
+    """
+
+    method: Method = "fd"
+    n_circumferential: int = 48
+    n_axial: int = 7
+    grid_stretch: float = 0.8
+    reynolds_rtol: float = 1e-5
+    step_rtol: float = 2e-3
+    max_step_deg: float = 8.0
+    min_step_deg: float = 1e-3
+    fd_start: Literal["mobility", "centre"] = "mobility"
+    fd_jacobian: Literal["map", "superposition"] = "map"
+    substeps: int = 1
+    newton_tol: float = 1e-4
+    max_newton: int = 10
+    orbit_tol: float = 1e-4
+    max_cycles: int = 40
+    eccentricity_max: float = 0.985
+    map_eccentricity_points: int = 64
+    map_angle_points: int = 72
+    map_max_eccentricity: float = 0.995
+    cache_dir: str | None = None
+
+    def __post_init__(self) -> None:
+        if self.method not in ("fd", "mobility"):
+            raise InputError("bearing_method", self.method, "fd | mobility")
+        if self.n_circumferential < 16 or self.n_circumferential % 2:
+            raise InputError("n_circumferential", self.n_circumferential, "even, >= 16")
+        if self.n_axial < 3:
+            raise InputError("n_axial", self.n_axial, ">= 3")
+        if not 0.0 <= self.grid_stretch < 1.0:
+            raise InputError("grid_stretch", self.grid_stretch, "0 <= k < 1")
+        if not 0.0 < self.eccentricity_max < self.map_max_eccentricity < 1.0:
+            raise InputError(
+                "eccentricity_max",
+                self.eccentricity_max,
+                f"0 < e < map_max_eccentricity = {self.map_max_eccentricity} < 1",
+            )
+        if not 0.0 < self.min_step_deg <= self.max_step_deg <= 20.0:
+            raise InputError("max_step_deg", self.max_step_deg, "min_step_deg <= step <= 20")
+        if self.fd_jacobian not in ("map", "superposition"):
+            raise InputError("fd_jacobian", self.fd_jacobian, "map | superposition")
+        if self.fd_start not in ("mobility", "centre"):
+            raise InputError("fd_start", self.fd_start, "mobility | centre")
+        if self.substeps < 1 or self.max_cycles < 1 or self.max_newton < 2:
+            raise InputError("iteration limits", self.substeps, ">= 1")
+        if self.map_eccentricity_points < 8 or self.map_angle_points < 16:
+            raise InputError("map resolution", self.map_angle_points, ">= 8 x 16")
+        if self.map_angle_points % 2:
+            raise InputError("map_angle_points", self.map_angle_points, "even")
+
+
+# --------------------------------------------------------------------------- #
+# What a bearing sees over the cycle
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True, eq=False)
+class BearingDuty:
+    """Load and speeds of one bearing over one period, on a uniform crank-angle grid.
+
+    theta : crank angles [rad], uniform, one period from ``theta[0]``
+    omega : crank speed [rad/s] (time is ``theta / omega``)
+    load_x, load_y : force of the journal on the shell, shell frame [N]
+    relative_speed : angular speed of the journal relative to the shell [rad/s]
+    frame_speed, frame_acceleration : angular speed and acceleration of the shell
+        frame about ``+z`` [rad/s, rad/s^2] (the journal-mass terms)
+    period : [rad], 4 pi for an engine cycle
+    """
+
+    theta: np.ndarray
+    omega: float
+    load_x: np.ndarray
+    load_y: np.ndarray
+    relative_speed: np.ndarray
+    frame_speed: np.ndarray
+    frame_acceleration: np.ndarray
+    period: float = 4.0 * math.pi
+
+    def __post_init__(self) -> None:
+        th = np.asarray(self.theta, float)
+        n = th.size
+        if n < 8 or not np.allclose(np.diff(th), self.period / n, rtol=1e-9, atol=0.0):
+            raise InputError("duty.theta", n, f"uniform, {n} points over {self.period} rad")
+        if not (math.isfinite(self.omega) and self.omega > 0.0):
+            raise InputError("duty.omega", self.omega, "> 0")
+        for name in ("load_x", "load_y", "relative_speed", "frame_speed", "frame_acceleration"):
+            a = np.broadcast_to(np.asarray(getattr(self, name), float), (n,)).copy()
+            if not np.all(np.isfinite(a)):
+                raise InputError(f"duty.{name}", "non-finite", "finite")
+            a.setflags(write=False)
+            object.__setattr__(self, name, a)
+        th.setflags(write=False)
+        object.__setattr__(self, "theta", th)
+
+    @property
+    def step(self) -> float:
+        return self.period / self.theta.size
+
+    def spline(self) -> CubicSpline:
+        """Periodic cubic spline of ``(load_x, load_y, relative_speed, frame_speed,
+        frame_acceleration)`` in the crank angle."""
+        values = np.column_stack(
+            [
+                self.load_x,
+                self.load_y,
+                self.relative_speed,
+                self.frame_speed,
+                self.frame_acceleration,
+            ]
+        )
+        th = np.append(self.theta, self.theta[0] + self.period)
+        return CubicSpline(th, np.vstack([values, values[:1]]), bc_type="periodic")
+
+
+def bearing_duties(state: CrankTrainState, n_mains: int | None = None) -> dict[str, BearingDuty]:
+    """The duty of the con-rod bearing and of every main from the crank-train state.
+
+    Con-rod: the load of the crank pin on the big end in the rod frame
+    (:mod:`solver.dynamics`); the crank pin turns at ``omega``, the shell with the
+    rod at ``-beta_d`` about ``+z`` (the rod angle ``beta`` grows clockwise), so the
+    pin turns at ``omega + beta_d`` relative to the shell. Mains: the load of each
+    journal on the block, journal at ``omega``, shell still.
+    """
+    kin = state.kin
+    w = float(kin.omega)
+    theta = np.asarray(kin.theta, float)
+    n = theta.size
+    duties = {
+        "conrod": BearingDuty(
+            theta,
+            w,
+            state.forces.conrod_load_x,
+            state.forces.conrod_load_y,
+            w + kin.beta_d,
+            -kin.beta_d,
+            -kin.beta_dd,
+        ),
+    }
+    mains = state.mains
+    count = mains.x.shape[0] if n_mains is None else n_mains
+    if mains.x.shape[0] != count:
+        raise InputError("bearings.mains", count, f"{mains.x.shape[0]} (the crankshaft's mains)")
+    zero = np.zeros(n)
+    for j in range(count):
+        duties[f"main{j + 1}"] = BearingDuty(
+            theta, w, mains.x[j], mains.y[j], np.full(n, w), zero, zero
+        )
+    return duties
+
+
+# --------------------------------------------------------------------------- #
+# The film in the line-of-centres frame
+# --------------------------------------------------------------------------- #
+
+
+class BearingFilm:
+    """The finite-difference film of one bearing on half its width, in the frame of
+    the line of centres (see the module docstring). Dimensional; with ``radius =
+    clearance = viscosity = 1`` it is the dimensionless film of the mobility maps.
+
+    All integrals are over the whole width (twice the half-film).
+    """
+
+    def __init__(
+        self,
+        radius: float,
+        width: float,
+        clearance: float,
+        viscosity: float,
+        numerics: BearingNumerics,
+    ) -> None:
+        self.radius, self.width, self.clearance, self.viscosity = (
+            radius,
+            width,
+            clearance,
+            viscosity,
+        )
+        nz, nx, k = numerics.n_circumferential, numerics.n_axial, numerics.grid_stretch
+        s = 2.0 * math.pi * np.arange(nz) / nz
+        th = s + k * np.sin(s)
+        gx = rey.Grid1D(np.linspace(0.0, 0.5 * width, nx))
+        gz = rey.Grid1D(radius * th, periodic=True, period=2.0 * math.pi * radius)
+        self.grid = rey.Grid2D(gx, gz)
+        self.settings = rey.ReynoldsSettings(rtol=numerics.reynolds_rtol)
+        self.theta = th
+        self.theta_faces = gz.faces / radius
+        self.cos_faces = np.cos(self.theta_faces)
+        cn, sn = np.cos(th), np.sin(th)
+        self.cos_nodes = cn
+        shape = self.grid.shape
+        self._sq_cos = np.broadcast_to(cn, shape)
+        self._sq_sin = np.broadcast_to(sn, shape)
+        self._w_cos = np.broadcast_to(2.0 * cn, shape)
+        self._w_sin = np.broadcast_to(2.0 * sn, shape)
+        self._areas = self.grid.areas
+        self._inputs = (rey.UnitInput(squeeze=self._sq_cos), rey.UnitInput(squeeze=self._sq_sin))
+        self._dz = gz.spacing
+
+    def gap(self, eps: float) -> tuple[np.ndarray, np.ndarray]:
+        """Film on the z-faces and at the nodes [m]."""
+        c = self.clearance
+        return c * (1.0 + eps * self.cos_faces), c * (1.0 + eps * self.cos_nodes)
+
+    def problem(self, eps: float, u_r: float, u_t: float) -> tuple[rey.Reynolds2D, np.ndarray]:
+        """The Reynolds problem at eccentricity ratio ``eps`` and squeeze velocity
+        ``(u_r, u_t)`` [m/s] along and across the line of centres."""
+        nx = self.grid.x.n
+        hz, hn = self.gap(eps)
+        k = 1.0 / (12.0 * self.viscosity)
+        cond_z = np.broadcast_to(k * hz**3, (nx, hz.size))
+        cond_x = np.broadcast_to(k * hn**3, (nx - 1, hn.size))
+        content = np.broadcast_to(hz, (nx, hz.size))
+        squeeze = u_r * self._sq_cos + u_t * self._sq_sin
+        pb = rey.Reynolds2D(self.grid, cond_x, cond_z, content, 0.0, squeeze, None, 0.0)
+        return pb, hz
+
+    def solve(self, eps: float, u_r: float, u_t: float, warm: rey.ReynoldsSolution | None = None):
+        """``(problem, gap on the faces, solution, film force on the journal (F_r, F_t))``:
+        ``F_r`` along the line of centres (towards the thinnest film), ``F_t``
+        90 deg ahead of it [N]."""
+        pb, hz = self.problem(eps, u_r, u_t)
+        if u_r == 0.0 and u_t == 0.0:  # no motion, no pressure (PSOR needs a scale)
+            z = np.zeros(self.grid.shape)
+            zero = rey.ReynoldsSolution(
+                z, np.zeros(z.shape, bool), np.ones(z.shape), "reynolds", 0.0, "exact", 0
+            )
+            return pb, hz, zero, np.zeros(2)
+        sol = rey.solve(pb, self.settings, warm)
+        return pb, hz, sol, self.forces(sol.p)
+
+    def forces(self, p: np.ndarray) -> np.ndarray:
+        """``(integral p cos theta, integral p sin theta)`` over the film [N]."""
+        a = self._areas
+        return np.array([np.sum(p * self._w_cos * a), np.sum(p * self._w_sin * a)])
+
+    def stiffness(self, pb: rey.Reynolds2D, sol: rey.ReynoldsSolution) -> np.ndarray:
+        """``dF/du`` on the solution's cavitated set, 2x2 [N/(m/s)] (superposition)."""
+        sup = rey.superpose(pb, sol, self._inputs, (self._w_cos, self._w_sin))
+        return np.asarray(sup.jacobian)
+
+    def poiseuille_torque(
+        self, pb: rey.Reynolds2D, sol: rey.ReynoldsSolution, hz: np.ndarray
+    ) -> float:
+        """Pressure-gradient part of the torque resisting the journal's rotation
+        along ``+theta``: ``integral (h/2) dp/dtheta dA`` [N m], the kernels'
+        :func:`~solver.lubrication.reynolds.friction` on a film with no sliding."""
+        return -2.0 * self.radius * rey.friction(pb, sol, hz[None, :], self.viscosity)
+
+    def couette_integral(self, eps) -> np.ndarray:
+        """``integral dA / h`` over the full film at each ``eps`` [m], the Couette
+        torque being ``eta w_rel R^2`` times it (the midpoint rule of ``friction``)."""
+        e = np.asarray(eps, float)
+        h = self.clearance * (1.0 + e[..., None] * self.cos_faces)
+        return self.width * np.sum(self._dz / h, axis=-1)
+
+
+# --------------------------------------------------------------------------- #
+# Results
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True, eq=False)
+class BearingOrbit:
+    """One bearing over the converged cycle, at the duty's crank angles (SI).
+
+    eccentricity : ratio ``epsilon`` [-]
+    attitude : angle of the journal centre (and of the thinnest film) from the shell
+        frame's ``+x`` towards ``+y`` [rad], in (-pi, pi]
+    min_film : ``c (1 - epsilon)`` [m]; its angle is ``attitude``
+    max_pressure : peak film pressure [Pa, gauge]
+    friction_torque : torque resisting the journal's rotation relative to the shell [N m]
+    power : power dissipated in the film [W]
+    relative_speed : ``w_j - w_b`` [rad/s]
+    cycles, residual : cycles taken and the last cycle's change of ``e``
+    steps : integration steps in the last cycle
+    method : "fd" or "mobility"
+    solves : Reynolds solves taken (FD; 0 for the mobility method)
+    wall_s : wall time [s]
+    """
+
+    crank_deg: np.ndarray
+    eccentricity: np.ndarray
+    attitude: np.ndarray
+    min_film: np.ndarray
+    max_pressure: np.ndarray
+    friction_torque: np.ndarray
+    power: np.ndarray
+    relative_speed: np.ndarray
+    cycles: int
+    residual: float
+    steps: int
+    method: str
+    wall_s: float = 0.0
+    solves: int = 0
+
+    @property
+    def least_film(self) -> float:
+        """Least film over the cycle [m]."""
+        return float(self.min_film.min())
+
+    @property
+    def least_film_deg(self) -> float:
+        """Crank angle of the least film [deg]."""
+        return float(self.crank_deg[int(np.argmin(self.min_film))])
+
+    @property
+    def mean_friction_torque(self) -> float:
+        return float(np.mean(self.friction_torque))
+
+    @property
+    def mean_power(self) -> float:
+        return float(np.mean(self.power))
+
+
+def _collapse(name: str, deg: float, eps: float, bearing: Bearing) -> ConvergenceError:
+    film = bearing.clearance * (1.0 - min(eps, 1.0)) * 1e6
+    return ConvergenceError(
+        f"bearings: film collapse in the {name} bearing at crank angle {deg % 720.0:.1f} deg: "
+        f"eccentricity ratio {eps:.4f} (minimum film {film:.2f} um); the film cannot carry "
+        "the load"
+    )
+
+
+def _rot(psi: float) -> np.ndarray:
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([[c, -s], [s, c]])
+
+
+# --------------------------------------------------------------------------- #
+# Finite-difference method
+# --------------------------------------------------------------------------- #
+
+
+class _FdStepper:
+    """Newton iteration of one implicit BDF2 step on the Reynolds film."""
+
+    def __init__(self, name: str, bearing: Bearing, numerics: BearingNumerics) -> None:
+        self.name = name
+        self.bearing = bearing
+        self.nm = numerics
+        self.film = BearingFilm(
+            bearing.radius, bearing.width, bearing.clearance, bearing.viscosity, numerics
+        )
+        self.warm: rey.ReynoldsSolution | None = None
+        self.k: np.ndarray | None = None
+        self.dk: np.ndarray | None = None
+        self.k_eps = -1.0
+        self.stale = True
+        self.solves = 0
+        self.cap = 0.5 * (1.0 + numerics.map_max_eccentricity)
+        self.map = None
+        self.map_scale = bearing.clearance**3 / (bearing.viscosity * bearing.radius**4)
+        if numerics.fd_jacobian == "map":
+            from solver.mobility import mobility_map
+
+            self.map = mobility_map(bearing.width_ratio, _helper_numerics(numerics))
+
+    def _jacobian_parts(self, eps, pb, sol, with_dk: bool) -> None:
+        """``K = dF/du`` and ``dK/d eps`` in the line-of-centres frame, exact on the
+        solution's cavitated set (superposition; the pressure is linear in ``u`` there,
+        so ``dF/d eps`` at fixed ``u`` is ``dK/d eps u``)."""
+        self.k = self.film.stiffness(pb, sol)
+        if with_dk or self.dk is None:
+            d = 1e-5 * (1.0 - eps) + 1e-8
+            pb2, _ = self.film.problem(eps + d, 0.0, 0.0)
+            self.dk = (self.film.stiffness(pb2, sol) - self.k) / d
+            self.k_eps = eps
+
+    def _map_parts(self, eps: float, f_loc: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """``dF/du`` and ``dF/d eps`` at fixed ``u`` from the mobility map of the same
+        film, ``u = g(W, eps)`` with ``W = -F``: ``dF/du = -(dg/dW)^-1``,
+        ``dF/d eps = (dg/dW)^-1 dg/d eps``. A Newton matrix only (the map agrees with
+        the film to its interpolation error); None where the map cannot say."""
+        if self.map is None:
+            return None
+        w = -f_loc
+        wm = math.hypot(w[0], w[1])
+        if wm == 0.0:
+            return None
+        dw, de = 1e-6 * wm, 1e-6
+        ws = np.vstack([w, w, w, w])
+        ws[1, 0] += dw
+        ws[2, 1] += dw
+        es = np.array([eps, eps, eps, min(eps + de, self.map.eccentricity_max)])
+        de = es[3] - eps
+        q = self.map.evaluate(es, np.arctan2(ws[:, 1], ws[:, 0]))
+        mag = self.map_scale * np.hypot(ws[:, 0], ws[:, 1]) * np.exp(q[0])
+        ang = np.arctan2(ws[:, 1], ws[:, 0]) + q[1]
+        u = np.column_stack([mag * np.cos(ang), mag * np.sin(ang)])
+        dg_dw = np.column_stack([(u[1] - u[0]) / dw, (u[2] - u[0]) / dw])
+        inv = np.linalg.inv(dg_dw)
+        return -inv, inv @ ((u[3] - u[0]) / de)
+
+    def step(
+        self,
+        deg: float,
+        e0: np.ndarray,
+        h_e: np.ndarray,
+        h_d: np.ndarray,
+        bdt: float,
+        load: np.ndarray,
+        w_rel: float,
+        om: float,
+        omd: float,
+    ):
+        """Solve ``F(e, u) + W - m a = 0`` for ``e`` at the end of the step.
+
+        ``h_e``, ``h_d``: the BDF history of ``e`` and ``de/dt``, ``de/dt = (e - h_e)/bdt``.
+        Returns ``(e, de/dt, (peak pressure, pressure torque))`` or None if Newton
+        does not converge.
+        """
+        c, m = self.bearing.clearance, self.bearing.journal_mass
+        eye = np.eye(2)
+        d_acc = c * (eye / bdt**2 + 2.0 * om * _Z / bdt + omd * _Z - om * om * eye)
+        d_u = c * (eye / bdt - 0.5 * w_rel * _Z)
+        e = e0.copy()
+        last = math.inf
+        for it in range(self.nm.max_newton):
+            ed = (e - h_e) / bdt
+            big_u = c * (ed - 0.5 * w_rel * (_Z @ e))
+            eps = math.hypot(e[0], e[1])
+            psi = math.atan2(e[1], e[0]) if eps > 1e-14 else 0.0
+            q = _rot(psi)
+            u = q.T @ big_u
+            try:
+                pb, hz, sol, f_loc = self.film.solve(eps, u[0], u[1], self.warm)
+            except rey.ConvergenceError as exc:
+                raise ConvergenceError(
+                    f"bearings: {self.name} film at crank angle {deg % 720.0:.1f} deg: {exc}"
+                ) from exc
+            self.solves += 1
+            self.warm = sol
+            f = q @ f_loc
+            acc = c * ((ed - h_d) / bdt + 2.0 * om * (_Z @ ed) + omd * (_Z @ e) - om * om * e)
+            r = f + load - m * acc
+            parts = None if (self.stale and it > 0) else self._map_parts(eps, f_loc)
+            if parts is not None:
+                k_loc, dfdeps = parts
+            else:
+                if it == 0 or self.stale or self.k is None:
+                    drift = abs(eps - self.k_eps) > 0.05 * (1.0 - self.k_eps) + 0.01
+                    self._jacobian_parts(eps, pb, sol, drift or it >= 2)
+                k_loc, dfdeps = self.k, self.dk @ u
+            self.stale = False
+            k_s = q @ k_loc @ q.T
+            dfde = np.outer(q @ dfdeps, q[:, 0])
+            if eps > 1e-9:
+                dfde += np.outer(_Z @ f - k_s @ (_Z @ big_u), q[:, 1]) / eps
+            jac = dfde + k_s @ d_u - m * d_acc
+            de = -np.linalg.solve(jac, r)
+            e_new = e + de
+            n_new = math.hypot(e_new[0], e_new[1])
+            if n_new > self.cap:
+                e_new = e + de * max(0.0, (self.cap - eps)) / max(n_new - eps, 1e-300) * 0.9
+            size = math.hypot(de[0], de[1])
+            if size < self.nm.newton_tol:
+                out = (float(sol.p.max()), self.film.poiseuille_torque(pb, sol, hz))
+                return e_new, (e_new - h_e) / bdt, out
+            # a Jacobian that no longer contracts fast is refreshed at the next iterate
+            self.stale = size > 0.3 * last
+            last = size
+            e = e_new
+        self.stale = True
+        return None
+
+
+def _fd_orbit(
+    name: str, bearing: Bearing, duty: BearingDuty, numerics: BearingNumerics
+) -> BearingOrbit:
+    """Variable-step BDF2 from the start state (:func:`_start_state`), cycle after
+    cycle, until the orbit repeats.
+
+    The first cycle chooses its steps by the error control; the next cycles
+    retrace the same crank angles (splitting a step where the error control asks
+    for it), so that each state can be compared with the previous cycle's at the
+    same angle without interpolation. Once they agree within ``orbit_tol`` at three
+    angles running, the solution from there on would retrace the previous cycle:
+    the periodic orbit is the current cycle up to that angle joined to the previous
+    cycle beyond it.
+    """
+    t0 = time.perf_counter()
+    nm = numerics
+    stepper = _FdStepper(name, bearing, nm)
+    spl = duty.spline()
+    w = duty.omega
+    period = duty.period
+    max_step = math.radians(nm.max_step_deg)
+    min_step = math.radians(nm.min_step_deg)
+    start = float(duty.theta[0])
+    # BDF history: (theta, e, de/dt), newest last
+    hist: list[tuple[float, np.ndarray, np.ndarray]] = [
+        (start, *_start_state(name, bearing, duty, nm))
+    ]
+    dth = min(max_step, math.radians(0.25))
+    residual = math.inf
+    prev: _Record | None = None
+    for cycle in range(1, nm.max_cycles + 1):
+        begin = start + (cycle - 1) * period
+        end = begin + period
+        rec = _Record(begin)
+        rec.add(*hist[-1], None)
+        plan = [] if prev is None else [t + period for t in prev.th[1:]]
+        agree = 0
+        k = 0
+        while hist[-1][0] < end - 1e-12:
+            th_n, e_n, d_n = hist[-1]
+            target = plan[k] if k < len(plan) else math.inf
+            h = min(dth, end - th_n, target - th_n)
+            if len(hist) >= 2:
+                ratio = h / (th_n - hist[-2][0])
+                a1 = (1.0 + ratio) ** 2 / (1.0 + 2.0 * ratio)
+                a2 = -(ratio**2) / (1.0 + 2.0 * ratio)
+                b = (1.0 + ratio) / (1.0 + 2.0 * ratio)
+                h_e = a1 * e_n + a2 * hist[-2][1]
+                h_d = a1 * d_n + a2 * hist[-2][2]
+            else:
+                b, h_e, h_d = 1.0, e_n, d_n
+            th1 = th_n + h
+            pred = _extrapolate(hist, th1)
+            lx, ly, w_rel, om, omd = spl(th1)
+            res = stepper.step(
+                math.degrees(th1), pred, h_e, h_d, b * h / w, np.array([lx, ly]), w_rel, om, omd
+            )
+            err = math.inf
+            if res is not None:
+                e1, d1, out = res
+                eps1 = math.hypot(e1[0], e1[1])
+                err = 0.0
+                if len(hist) >= 3:
+                    lte = (2.0 / 7.0) * math.hypot(*(e1 - pred))
+                    err = lte / (nm.step_rtol * max(1.0 - eps1, 0.01))
+            if err > 1.0:
+                if h <= min_step * (1.0 + 1e-9):
+                    raise ConvergenceError(
+                        f"bearings: {name} orbit at crank angle {math.degrees(th1) % 720:.2f} "
+                        f"deg: the step fell below {nm.min_step_deg} deg"
+                    )
+                shrink = 0.25 if res is None else max(0.2, 0.9 * err ** (-1 / 3))
+                dth = max(min_step, h * shrink)
+                continue
+            if eps1 > nm.eccentricity_max:
+                raise _collapse(name, math.degrees(th1), eps1, bearing)
+            hist.append((th1, e1, d1))
+            if len(hist) > 3:
+                hist.pop(0)
+            rec.add(th1, e1, d1, out)
+            fac = 2.0 if err == 0.0 else min(2.0, max(0.3, 0.9 * err ** (-1 / 3)))
+            if th1 >= target - 1e-12:
+                k += 1
+                residual = float(np.max(np.abs(e1 - prev.e[k])))
+                agree = agree + 1 if residual < nm.orbit_tol else 0
+                if agree >= 3:
+                    orbit = rec.join(prev, th1 - begin)
+                    out_orbit = orbit.outputs(
+                        name, bearing, duty, stepper.film, cycle, residual, "fd", 0.0
+                    )
+                    return replace(
+                        out_orbit, wall_s=time.perf_counter() - t0, solves=stepper.solves
+                    )
+                dth = max_step  # back on the previous cycle's steps
+            else:
+                dth = min(max_step, h * fac)
+        prev = rec
+    raise ConvergenceError(
+        f"bearings: the {name} orbit did not repeat within {nm.max_cycles} cycles "
+        f"(change over the last cycle {residual:.2e} > {nm.orbit_tol:.0e})"
+    )
+
+
+def _helper_numerics(nm: BearingNumerics) -> BearingNumerics:
+    """The mobility settings behind the FD method's start and Newton matrix: the
+    default map (shared with the mobility method, cached), whatever the FD grid,
+    since they only steer the iteration."""
+    return BearingNumerics(method="mobility", cache_dir=nm.cache_dir)
+
+
+def _start_state(
+    name: str, bearing: Bearing, duty: BearingDuty, nm: BearingNumerics
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(e, de/dt)`` at the duty's first angle to start the FD cycles from: the
+    mobility orbit's (``fd_start="mobility"``, a few milliseconds; it only shortens
+    the transient, the FD orbit is the FD film's own), else the centred journal."""
+    if nm.fd_start == "mobility":
+        from solver.mobility import mobility_orbit
+
+        try:
+            orb = mobility_orbit(name, bearing, duty, _helper_numerics(nm))
+        except ConvergenceError:
+            pass
+        else:
+            e = orb.eccentricity * np.array([np.cos(orb.attitude), np.sin(orb.attitude)])
+            de = (e[:, 1] - e[:, -1]) / (2.0 * duty.step) * duty.omega
+            return e[:, 0].copy(), de
+    return np.zeros(2), np.zeros(2)
+
+
+class _Record:
+    """The accepted steps of one cycle: crank angle, ``e``, ``de/dt`` and the film
+    outputs (peak pressure, pressure torque; None for the cycle's first point)."""
+
+    def __init__(self, begin: float) -> None:
+        self.begin = begin
+        self.th: list[float] = []
+        self.e: list[np.ndarray] = []
+        self.d: list[np.ndarray] = []
+        self.out: list[tuple[float, float] | None] = []
+
+    def add(self, th, e, d, out) -> None:
+        self.th.append(th)
+        self.e.append(e)
+        self.d.append(d)
+        self.out.append(out)
+
+    @property
+    def steps(self) -> int:
+        return len(self.th) - 1
+
+    def hermite(self) -> CubicHermiteSpline:
+        """``e`` as a function of the crank angle over the cycle."""
+        return CubicHermiteSpline(np.array(self.th), np.array(self.e), np.array(self.d), axis=0)
+
+    def join(self, prev: _Record, phase: float) -> _Record:
+        """The periodic orbit: this cycle up to ``phase``, then the previous cycle's
+        steps beyond it (shifted one period)."""
+        period = self.begin - prev.begin
+        out = _Record(self.begin)
+        for i, th in enumerate(self.th):
+            if th - self.begin <= phase + 1e-12:
+                out.add(th, self.e[i], self.d[i], self.out[i])
+        for i, th in enumerate(prev.th):
+            if th - prev.begin > phase + 1e-12:
+                out.add(th + period, prev.e[i], prev.d[i], prev.out[i])
+        return out
+
+    def outputs(self, name, bearing, duty, film, cycles, residual, method, wall) -> BearingOrbit:
+        w = duty.omega
+        ths = np.array(self.th) - self.begin
+        outs = [o for o in self.out if o is not None]
+        first = outs[-1]  # the cycle's first point is its last, one period on
+        pm = np.array([(o or first)[0] for o in self.out])
+        tp = np.array([(o or first)[1] for o in self.out])
+        grid = np.mod(duty.theta - self.begin, duty.period)
+        herm = CubicHermiteSpline(ths, np.array(self.e), np.array(self.d) / w, axis=0)
+        e_out = herm(grid)
+        de_out = herm(grid, 1) * w
+        return _outputs(
+            name,
+            bearing,
+            duty,
+            film,
+            e_out,
+            de_out,
+            np.interp(grid, ths, pm),
+            np.interp(grid, ths, tp),
+            cycles,
+            residual,
+            self.steps,
+            method,
+            wall,
+        )
+
+
+def _extrapolate(hist, th1: float) -> np.ndarray:
+    """Polynomial through the history points, evaluated at ``th1`` (the predictor)."""
+    if len(hist) == 1:
+        return hist[-1][1].copy()
+    if len(hist) == 2:
+        (ta, ea, _), (tb, eb, _) = hist
+        return eb + (eb - ea) * (th1 - tb) / (tb - ta)
+    (ta, ea, _), (tb, eb, _), (tc, ec, _) = hist
+    la = (th1 - tb) * (th1 - tc) / ((ta - tb) * (ta - tc))
+    lb = (th1 - ta) * (th1 - tc) / ((tb - ta) * (tb - tc))
+    lc = (th1 - ta) * (th1 - tb) / ((tc - ta) * (tc - tb))
+    return la * ea + lb * eb + lc * ec
+
+
+def _outputs(
+    name, bearing, duty, film, e, de_dt, p_max, t_pois, cycles, residual, steps, method, wall
+) -> BearingOrbit:
+    eps = np.hypot(e[:, 0], e[:, 1])
+    att = np.arctan2(e[:, 1], e[:, 0])
+    w_rel = duty.relative_speed
+    r = bearing.radius
+    torque = bearing.viscosity * w_rel * r * r * film.couette_integral(eps) + t_pois
+    squeeze = bearing.clearance * (duty.load_x * de_dt[:, 0] + duty.load_y * de_dt[:, 1])
+    power = torque * w_rel + squeeze
+    return BearingOrbit(
+        crank_deg=np.degrees(duty.theta),
+        eccentricity=eps,
+        attitude=att,
+        min_film=bearing.clearance * (1.0 - eps),
+        max_pressure=np.asarray(p_max, float),
+        friction_torque=torque,
+        power=power,
+        relative_speed=np.asarray(w_rel, float),
+        cycles=int(cycles),
+        residual=float(residual),
+        steps=int(steps),
+        method=method,
+        wall_s=wall,
+    )
+
+
+# --------------------------------------------------------------------------- #
+# Entry points
+# --------------------------------------------------------------------------- #
+
+
+def solve_orbit(
+    bearing: Bearing,
+    duty: BearingDuty,
+    numerics: BearingNumerics | None = None,
+    name: str = "journal",
+) -> BearingOrbit:
+    """The periodic orbit of one bearing under one duty, by ``numerics.method``.
+
+    Raises :class:`~solver.components.ConvergenceError` if the film cannot carry
+    the load (eccentricity ratio beyond ``eccentricity_max``, with the crank angle),
+    if a step or a film solve fails, or if the orbit does not repeat.
+    """
+    nm = numerics or BearingNumerics()
+    if nm.method == "fd":
+        return _fd_orbit(name, bearing, duty, nm)
+    from solver.mobility import mobility_orbit
+
+    return mobility_orbit(name, bearing, duty, nm)
+
+
+def solve_bearing_orbits(
+    state: CrankTrainState,
+    params: EngineBearings = PAPER_L4_BEARINGS,
+    numerics: BearingNumerics | None = None,
+) -> dict[str, BearingOrbit]:
+    """Every bearing's orbit: ``{"conrod": ..., "main1": ..., ...}``."""
+    nm = numerics or BearingNumerics()
+    duties = bearing_duties(state, len(params.mains))
+    named = params.named()
+    return {name: solve_orbit(named[name], duty, nm, name) for name, duty in duties.items()}
+
+
+def solve_bearings(
+    state: CrankTrainState,
+    params: EngineBearings = PAPER_L4_BEARINGS,
+    numerics: BearingNumerics | None = None,
+) -> ComponentResult:
+    """The bearings component: orbits, films, friction torque and power over the cycle.
+
+    ``power_loss`` is one cylinder's share, like the skirt's and the rings': the
+    cycle-mean friction power of its con-rod bearing plus ``1/n`` of all the main
+    bearings' (``n`` cylinders), ``friction_work`` that power times the cycle time
+    [J], so that the summary's total and FMEP are per cylinder. Each bearing's own
+    figures are in ``extras["bearings"][name]`` (``min_film_um``,
+    ``mean_friction_torque_Nm``, ``mean_power_W``; the mains whole). The series
+    ``bearings_friction_torque`` and ``bearings_power`` are the crankshaft system's,
+    one con-rod bearing plus every main (the paper's Fig. 5).
+    """
+    t0 = time.perf_counter()
+    nm = numerics or BearingNumerics()
+    orbits = solve_bearing_orbits(state, params, nm)
+    series: dict[str, np.ndarray] = {}
+    rod = orbits["conrod"]
+    series["conrod_eccentricity"] = rod.eccentricity
+    series["conrod_attitude"] = rod.attitude
+    series["conrod_min_film"] = rod.min_film
+    series["conrod_max_pressure"] = rod.max_pressure
+    series["conrod_friction_torque"] = rod.friction_torque
+    torque = rod.friction_torque.copy()
+    power = rod.power.copy()
+    for name, orb in orbits.items():
+        if name == "conrod":
+            continue
+        series[f"{name}_eccentricity"] = orb.eccentricity
+        series[f"{name}_min_film"] = orb.min_film
+        series[f"{name}_friction_torque"] = orb.friction_torque
+        torque += orb.friction_torque
+        power += orb.power
+    series["bearings_friction_torque"] = torque
+    series["bearings_power"] = power
+    extras: dict[str, Mapping[str, object]] = {
+        "bearings": {
+            name: {
+                "min_film_um": orb.least_film * 1e6,
+                "mean_friction_torque_Nm": orb.mean_friction_torque,
+                "mean_power_W": orb.mean_power,
+            }
+            for name, orb in orbits.items()
+        }
+    }
+    n_cylinders = state.engine.crankshaft.n_cylinders
+    mains_power = sum(orb.mean_power for name, orb in orbits.items() if name != "conrod")
+    mean_power = float(rod.mean_power + mains_power / n_cylinders)
+    return ComponentResult(
+        name="bearings",
+        series=series,
+        power_loss=mean_power,
+        friction_work=mean_power * state.cycle_time,
+        extras=extras,
+        convergence={
+            "cycles": max(o.cycles for o in orbits.values()),
+            "residual": max(o.residual for o in orbits.values()),
+            "wall_s": time.perf_counter() - t0,
+        },
+    )
+
+
+def bearings_component(state: CrankTrainState, case: Case) -> ComponentResult:
+    """The adapter of :data:`solver.case.COMPONENT_SOLVERS`: the engine's bearings
+    (``engine.bearings`` when the engine carries them, else its bearing sizes with
+    the defaults) by ``case.options.bearing_method``."""
+    params = getattr(case.engine, "bearings", None) or default_bearings(case.engine)
+    return solve_bearings(state, params, BearingNumerics(method=case.options.bearing_method))
