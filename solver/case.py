@@ -160,5 +160,7 @@ def warm() -> float:
     reynolds.warm()
     rings.warm()
     op = OperatingPoint(speed=2000.0 * math.pi / 30.0, pressure=load_preset("full", 2000.0))
-    run_case(Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0)))
+    # every component once; the mobility method tabulates (or loads) the maps that the
+    # FD method uses too, without its 2 s of orbit integration
+    run_case(Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0, bearing_method="mobility")))
     return time.perf_counter() - t0

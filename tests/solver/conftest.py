@@ -20,4 +20,5 @@ def full_load_case(offset_mm: float = 0.0, rpm: float = 2000.0, step_deg: float 
     from solver.params import Options
 
     op = OperatingPoint(speed=rpm * math.pi / 30.0, pressure=load_preset("full", rpm))
-    return Case(PAPER_L4, op, offset_mm * 1e-3, Options(crank_step_deg=step_deg))
+    # the crank train alone: these tests are about kinematics, pressure and loads
+    return Case(PAPER_L4, op, offset_mm * 1e-3, Options(crank_step_deg=step_deg, components=()))
