@@ -59,12 +59,15 @@ def _presets(args: argparse.Namespace) -> int:
     from solver.bearings import BEARINGS_DEFAULTS
     from solver.presets import ENGINES, defaults_markdown, load_presets_markdown
     from solver.rings import RINGS_DEFAULTS
+    from solver.skirt import SKIRT_DEFAULTS
 
     if not args.table:
         print("\n".join(ENGINES))
         return 0
     print(f"## Defaults ({', '.join(ENGINES)})\n")
     print(defaults_markdown())
+    print("\n## Piston skirt\n")
+    print(defaults_markdown(SKIRT_DEFAULTS))
     print("\n## Ring pack\n")
     print(defaults_markdown(RINGS_DEFAULTS))
     print("\n## Engine bearings\n")

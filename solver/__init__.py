@@ -10,6 +10,7 @@ kinematics  piston and rod kinematics with crank and pin offset, dead centres, f
 pressure    cylinder pressure: measured trace (periodic spline) or single-zone Wiebe model
 dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
 components  the contract between the crank train and the lubricated components
+skirt       piston skirt: secondary motion in mixed lubrication, slap
 rings       ring pack: per-ring 1-D films, radial balance, friction (with blowby: the labyrinth)
 bearings    con-rod and main bearings: FD orbits (with mobility: Booker's method, its maps)
 lubrication Reynolds solvers, cavitation, flow factors, asperity contact, steady journal

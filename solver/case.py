@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -23,14 +24,16 @@ from solver.params import Case, InputError
 from solver.pressure import cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import rings_component
+from solver.skirt import skirt_component
 
-SOLVER_VERSION = "0.3.0"
+SOLVER_VERSION = "0.4.0"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
 ComponentSolver = Callable[[CrankTrainState, Case], ComponentResult]
 
 COMPONENT_SOLVERS: dict[str, ComponentSolver] = {
+    "skirt": skirt_component,
     "rings": rings_component,
     "bearings": bearings_component,
 }
@@ -87,11 +90,23 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
         engine=engine,
     )
     asked = tuple(dict.fromkeys(case.options.components))
-    solved = tuple(c for c in asked if c in COMPONENT_SOLVERS)
+    solved = tuple(c for c in COMPONENT_SOLVERS if c in asked)  # the skirt first
     unavailable = tuple(c for c in asked if c not in COMPONENT_SOLVERS)
     component_results: dict[str, ComponentResult] = {}
     for k, name in enumerate(solved):
-        component_results[name] = COMPONENT_SOLVERS[name](state, case)
+        result = COMPONENT_SOLVERS[name](state, case)
+        component_results[name] = result
+        if name == "skirt":
+            # the skirt's friction joins the axial balance (MODEL §4): side force, rod
+            # force and every bearing load after it include it
+            forces = cylinder_forces(
+                geom, kin, engine.masses, trace.p, train.crankcase_pressure,
+                skirt_friction=np.asarray(result.series["skirt_friction"]),
+            )  # fmt: skip
+            mains = main_bearing_loads(
+                geom, engine.masses, engine.crankshaft, theta, op.speed, forces
+            )
+            state = replace(state, forces=forces, mains=mains)
         report(0.1 + 0.9 * (k + 1) / len(solved))
 
     series: dict[str, np.ndarray] = {
@@ -162,5 +177,8 @@ def warm() -> float:
     op = OperatingPoint(speed=2000.0 * math.pi / 30.0, pressure=load_preset("full", 2000.0))
     # every component once; the mobility method tabulates (or loads) the maps that the
     # FD method uses too, without its 2 s of orbit integration
-    run_case(Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0, bearing_method="mobility")))
+    # the skirt has no kernels of its own beyond reynolds'
+    warm_options = Options(crank_step_deg=5.0, components=("rings", "bearings"),
+                           bearing_method="mobility")  # fmt: skip
+    run_case(Case(PAPER_L4, op, 0.0, warm_options))
     return time.perf_counter() - t0

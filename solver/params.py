@@ -20,9 +20,10 @@ from typing import TYPE_CHECKING, Literal
 if TYPE_CHECKING:
     from solver.bearings import EngineBearings
     from solver.rings import RingPack
+    from solver.skirt import SkirtParams
 
 Component = Literal["skirt", "rings", "bearings"]
-BUILT_COMPONENTS: tuple[Component, ...] = ("rings", "bearings")
+BUILT_COMPONENTS: tuple[Component, ...] = ("skirt", "rings", "bearings")
 """Components whose lubrication models exist in this solver version."""
 KNOWN_COMPONENTS: tuple[Component, ...] = ("skirt", "rings", "bearings")
 
@@ -159,6 +160,8 @@ class Engine:
     crankshaft: Crankshaft
     conrod_bearing: JournalBearingGeometry
     main_bearing: JournalBearingGeometry
+    skirt: SkirtParams | None = None
+    """Skirt geometry, inertia, surfaces and oil; None: the skirt's built-in default."""
     rings: RingPack | None = None
     """The ring pack; None: the rings component uses its built-in default."""
     bearings: EngineBearings | None = None

@@ -172,12 +172,17 @@ async def test_wait_is_bounded(client: httpx.AsyncClient, wait: float) -> None:
     assert r.json()["errors"][0]["loc"] == ["query", "wait"]
 
 
-async def test_unavailable_components_are_listed_not_faked(client: httpx.AsyncClient) -> None:
-    case = await solved(client, case_body(crank_offset_mm=8, options={"components": ["skirt"]}))
-    assert case["summary"]["components_unavailable"] == ["skirt"]
-    assert "skirt" not in case["summary"]["components"]
+async def test_components_not_asked_for_are_absent_not_zero(client: httpx.AsyncClient) -> None:
+    body = case_body(crank_offset_mm=8, options={"crank_step_deg": 2, "components": ["rings"]})
+    case = await solved(client, body)
+    summary = case["summary"]
+    assert summary["components"] == ["rings"]
+    assert set(summary["power_loss_W"]) == {"rings", "total"}
+    assert summary["power_loss_W"]["total"] == summary["power_loss_W"]["rings"]
+    assert "slap_energy_J" not in summary
     series = (await client.get(f"/v1/cases/{case['id']}/series")).json()
-    assert not [k for k in series if k.startswith("skirt")]
+    assert not [k for k in series if k.startswith(("skirt", "conrod_eccentricity"))]
+    assert "ring1_min_film_um" in series
     assert "side_force_N" in series
 
 

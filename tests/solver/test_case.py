@@ -56,9 +56,9 @@ def test_unbuilt_components_are_absent_not_zero():
     case = full_load_case(0.0)
     from dataclasses import replace
 
-    r = run_case(replace(case, options=Options(components=("skirt",))))
+    r = run_case(replace(case, options=Options(components=("valvetrain",))))  # type: ignore[arg-type]
     s = r.export_summary()
-    assert s["components_unavailable"] == ["skirt"]
+    assert s["components_unavailable"] == ["valvetrain"]
     assert "skirt" not in s.get("power_loss_W", {})
     assert not any(k.startswith("skirt") for k in r.export_series())
 

@@ -148,7 +148,7 @@ def test_the_step_must_divide_the_firing_interval(engine):
 
 def test_a_motored_engine_still_loads_its_bearings_by_inertia(engine):
     op = OperatingPoint(OMEGA, SyntheticPressure(Combustion(), FuelEnergy(0.0)))
-    r = run_case(Case(engine, op, 0.0))
+    r = run_case(Case(engine, op, 0.0, Options(components=())))
     rc = engine.crank_train.crank_radius
     m = engine.masses
     # at gas-exchange TDC the rod pulls: recip inertia (1 + rc/l) plus the rotating mass

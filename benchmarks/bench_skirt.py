@@ -1,0 +1,96 @@
+"""Time the piston skirt over converged cycles at the default grid and 1 deg, warm.
+
+Run ``.venv/bin/python benchmarks/bench_skirt.py`` (``--rpm``, ``--load``,
+``--offset-mm``, ``--step-deg``, ``--grid NX NZ``, ``--starved-um`` for a
+starved liner).
+Target: one cycle under 1 s on the 2-core machine.
+
+Prints the solve (every cycle until the trace repeats), the time per cycle and
+per crank step, and the split of a step: the PSOR solves, the film assembly and
+integrals around them (flow factors, asperities, forces), the superposition
+Jacobians, and the Newton bookkeeping left over; with the Newton iterations
+(each one a Reynolds solve of both lands) and Jacobians per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from solver.case import crank_angles
+from solver.components import CrankTrainState
+from solver.dynamics import cylinder_forces, main_bearing_loads
+from solver.kinematics import crank_geometry, kinematics
+from solver.lubrication.kernels import warm as warm_kernels
+from solver.presets import PAPER_L4, load_preset
+from solver.pressure import cylinder_pressure
+from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, solve_skirt, with_changes
+
+
+def crank_state(rpm: float, load: str, offset_mm: float, step_deg: float) -> CrankTrainState:
+    """The crank-train state as ``solver.case.run_case`` builds it."""
+    engine = PAPER_L4
+    speed = rpm * math.pi / 30.0
+    train = engine.crank_train
+    geom = crank_geometry(train, offset_mm * 1e-3)
+    deg = crank_angles(step_deg, engine.crankshaft.n_cylinders)
+    theta = np.radians(deg)
+    kin = kinematics(geom, theta, speed)
+    trace = cylinder_pressure(load_preset(load, rpm), geom, theta)
+    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
+    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, speed, forces)
+    return CrankTrainState(deg, geom, kin, trace.p, train.crankcase_pressure, forces, mains, engine)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rpm", type=float, default=2000.0)
+    ap.add_argument("--load", default="full")
+    ap.add_argument("--offset-mm", type=float, default=0.0)
+    ap.add_argument("--step-deg", type=float, default=1.0)
+    ap.add_argument("--starved-um", type=float, default=None)
+    ap.add_argument("--grid", type=int, nargs=2, default=(60, 40), metavar=("NX", "NZ"))
+    args = ap.parse_args()
+    params = PAPER_L4_SKIRT
+    if args.starved_um is not None:
+        params = with_changes(params, oil_film=args.starved_um * 1e-6)
+    warm_kernels()
+    solve_skirt(crank_state(2000.0, "full", 0.0, 10.0), params, SkirtNumerics(12, 8))
+    state = crank_state(args.rpm, args.load, args.offset_mm, args.step_deg)
+    num = SkirtNumerics(*args.grid)
+    t0 = time.perf_counter()
+    r = solve_skirt(state, params, num)
+    wall = time.perf_counter() - t0
+    c = r.convergence
+    cycles = int(c["cycles"])
+    steps = cycles * state.crank_deg.size
+    supply = "flooded" if args.starved_um is None else f"starved {args.starved_um:g} um"
+    print(
+        f"skirt, {args.rpm:g} rpm {args.load} load, offset {args.offset_mm:g} mm, {supply}, "
+        f"{num.n_circumferential} x {num.n_axial} per land, {args.step_deg:g} deg"
+    )
+    print(
+        f"  solve {wall:.2f} s: {cycles} cycles to a change of {c['residual']:.1e} C; "
+        f"one cycle {wall / cycles:.2f} s (target < 1 s); power {r.power_loss:.2f} W"
+    )
+    rest = wall - c["psor_s"] - c["film_s"] - c["jacobian_s"]
+    ms = 1e3 / steps
+    print(
+        f"  per crank step {wall * ms:.2f} ms: PSOR {c['psor_s'] * ms:.2f}, film assembly and "
+        f"integrals {c['film_s'] * ms:.2f}, superposition Jacobians {c['jacobian_s'] * ms:.2f}, "
+        f"Newton bookkeeping {rest * ms:.2f}"
+    )
+    evals = c["reynolds_solves"] / 2
+    print(
+        f"  Newton iterations per step {c['newton_mean']:.2f} (max {c['newton_max']:.0f}), "
+        f"each one Reynolds solve of both lands: {evals / steps:.2f} per step, "
+        f"{c['psor_s'] * 1e3 / c['reynolds_solves']:.2f} ms of PSOR per land; "
+        f"Jacobians per step {c['jacobians'] / steps:.3f}"
+    )
+
+
+if __name__ == "__main__":
+    main()

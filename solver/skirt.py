@@ -1,0 +1,1237 @@
+"""Piston skirt: secondary motion in mixed lubrication over the cycle (MODEL §6, paper Eq. 4).
+
+Two degrees of freedom, the lateral eccentricities of the skirt top and bottom
+``e_t``, ``e_b`` (positive towards thrust, MODEL §1). Two lands, thrust and
+anti-thrust, each an arc ``alpha`` of the skirt about its axis, unrolled into a
+``(arc length x, height z)`` grid with ``z`` from the skirt top towards the crank.
+The gap of a land is
+
+.. math:: h = C + f(z) + g(\\vartheta) + s\\,[e_t + (e_b - e_t) z/L]\\cos\\vartheta,
+          \\qquad s = -1 \\text{ (thrust)},\\ +1 \\text{ (anti-thrust)}
+
+with ``f`` the barrel profile, ``g = (ovality/4)(1 - cos 2 th)`` and ``th`` the
+angle from the land's own axis. On each land the average Reynolds equation
+(:mod:`solver.lubrication.reynolds`, Patir–Cheng factors of
+:mod:`solver.lubrication.roughness`) is solved in the skirt's frame, where the
+gap is steady and the liner slides past at ``U = -dY/dt`` along ``+z`` (``Y``
+from TDC towards the crank, so the skirt moves at ``+dY/dt`` along ``z``
+relative to the liner). The squeeze is ``dh_T/dt = (dh_T/dh) dh/dt`` from
+``de_t/dt``, ``de_b/dt``. All four edges are at the crankcase pressure (gauge 0),
+Reynolds cavitation at gauge 0. Asperity contact by Greenwood–Tripp.
+
+Forces on the skirt (fluid plus contact), lateral ``F`` (+ towards thrust) and
+moment ``M`` about the pin (counter-clockwise seen with ``x`` to the right and
+``y`` up: a positive ``M`` turns the skirt bottom towards thrust)::
+
+    F = s  sum (p + P_c) cos(th) dA         M = -s sum (p + P_c) (a - z) cos(th) dA
+
+Friction on the skirt along ``+z`` (towards the crank, the sense of
+``skirt_friction`` in :func:`solver.dynamics.cylinder_forces`): the Patir–Cheng
+shear stress of :func:`solver.lubrication.reynolds.shear_stress` on the skirt,
+which moves at ``+dY/dt`` relative to the liner, plus boundary friction
+``-mu_f P_c sign(dY/dt)``; its moment about the pin has the arm
+``s R cos(th) + C_p``.
+
+Equation of motion, from the free-body diagram of piston and pin in the frame of
+MODEL §1: lateral forces on both, moments about the pin of the piston alone
+(``x_P``, ``x_G`` the pin's and the centre of gravity's lateral positions,
+``psi = (e_b - e_t)/L`` the tilt, counter-clockwise; the rod's axial push on the
+pin is ``F_f + F_gas + F_pis,y + F_pin,y``, its lateral part that times
+``tan(beta)``; gas acts on the piston axis, ``C_p`` beside the pin; the piston's
+inertia ``-m_pis Y''`` acts at the centre of gravity, ``C_g`` beside it)::
+
+    m_pin x_P'' + m_pis x_G''            = F + (F_f + F_gas + F_pis,y + F_pin,y) tan(beta)
+    I_pis psi'' - m_pis (a - b) x_G''    = M + M_f + F_gas C_p - F_pis,y C_g
+
+that is, in ``e_t, e_b`` (:func:`mass_matrix`)::
+
+    | m_pin(1-a/L) + m_pis(1-b/L)     m_pin a/L + m_pis b/L  | |e_t''|   | F + (...) tan(beta) |
+    | -I/L - m_pis(a-b)(1-b/L)        I/L - m_pis(a-b) b/L   | |e_b''| = | M + M_f + ...       |
+
+The paper's printed Eq. 4 is this system with ``e_t, e_b -> -e_t, -e_b`` and
+``F -> -F``: its eccentricities and its ``F`` (Eq. 12, the thrust land's film
+pushing the skirt away) count towards the anti-thrust side, while its moment
+(Eq. 13), ``C_p``, ``C_g`` and ``beta`` keep our senses. ``F_gas`` pushes towards
+the crank, ``F_pis,y = -m_pis Y''``, ``F_pin,y = -m_pin Y''``; ``beta > 0`` leans
+the rod to thrust (:mod:`solver.kinematics`). The mirror and zero-load tests of
+``tests/solver/test_skirt.py`` hold these signs.
+
+Time integration: BDF2 (backward Euler on the very first step), implicit. At
+each crank step Newton on the eccentricity velocities (:class:`_Stepper`): the
+Jacobian from :func:`solver.lubrication.reynolds.superpose` on the cavitated set
+(pressure per unit squeeze velocity, and per unit eccentricity through the
+change of the discrete equation with the gap), the asperity stiffness
+analytically, Broyden updates between fresh ones; a step that fails is retried
+in substeps. Whole cycles are repeated until the eccentricity trace changes by
+less than ``cycle_tol * C``; the result reports the cycles and that change.
+
+Piston slap (:func:`slap_energy`): at each side change (the pin crossing the
+bore axis) the largest lateral kinetic energy before the next change
+``(m_pis x_G'^2 + m_pin x_P'^2 + I_pis psi'^2)/2`` is taken as dissipated on
+arrival; summed per cycle.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from typing import Literal
+
+import numpy as np
+
+from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.lubrication import reynolds as rey
+from solver.lubrication import roughness as rough
+from solver.params import InputError
+from solver.presets import PAPER_L4, Default
+
+__all__ = [
+    "PAPER_L4_SKIRT",
+    "SKIRT_DEFAULTS",
+    "FilmForces",
+    "LandForces",
+    "Lubricant",
+    "PistonInertia",
+    "SkirtGeometry",
+    "SkirtNumerics",
+    "SkirtParams",
+    "SkirtSurfaces",
+    "barrel_parabola",
+    "film_forces",
+    "mass_matrix",
+    "skirt_component",
+    "slap_energy",
+    "solve_skirt",
+    "with_changes",
+]
+
+H_FLOOR = 0.5
+"""Film ratio below which the fluid terms are held (the lower end of every
+Patir–Cheng fit, :data:`solver.lubrication.roughness.PC_H_MIN`); the asperity
+pressure and the mean gap use the true ratio."""
+
+
+# --------------------------------------------------------------------------- #
+# Inputs
+# --------------------------------------------------------------------------- #
+
+
+def barrel_parabola(
+    length: float, drop: float, crown: float, n: int = 41
+) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """A parabolic barrel profile as a table ``(z, drop)``.
+
+    .. math:: f(z) = d\\,\\Big(\\frac{z - z_c}{\\max(z_c, L - z_c)}\\Big)^2
+
+    length : skirt length ``L`` [m]
+    drop : radial drop at the skirt end farther from the crown ``d`` [m]
+    crown : height of the crown (largest diameter) from the skirt top over ``L`` [-]
+    n : table points [-]
+    """
+    if not (length > 0.0 and drop >= 0.0 and 0.0 <= crown <= 1.0 and n >= 2):
+        raise InputError("barrel_parabola", (length, drop, crown, n), "L > 0, d >= 0, 0..1")
+    z = np.linspace(0.0, length, n)
+    zc = crown * length
+    f = drop * ((z - zc) / max(zc, length - zc)) ** 2
+    return tuple(float(v) for v in z), tuple(float(v) for v in f)
+
+
+def _positive(name: str, value: float, upper: float = math.inf) -> None:
+    if not (math.isfinite(value) and 0.0 < value < upper):
+        raise InputError(name, value, f"> 0 and < {upper:g}" if math.isfinite(upper) else "> 0")
+
+
+@dataclass(frozen=True)
+class SkirtGeometry:
+    """Skirt geometry, built once per engine.
+
+    length : skirt length ``L`` [m]
+    radius : nominal skirt radius ``R`` [m]
+    clearance : radial clearance ``C`` at the barrel crown on the thrust axis [m]
+    arc_deg : angular width ``alpha`` of each land (thrust and anti-thrust) [deg]
+    profile_z, profile_drop : barrel profile ``f``, radial drop against the height
+        from the skirt top, linear between points, held beyond [m]
+    ovality : diametral ovality ``D_thrust - D_pin``; radial drop
+        ``g = (ovality/4)(1 - cos 2 th)`` at ``th`` from the thrust axis [m]
+    pin_height : ``a``, pin axis below the skirt top [m]
+    cg_height : ``b``, centre of gravity below the skirt top [m] (negative: above)
+    cg_offset : ``C_g``, lateral offset of the centre of gravity from the pin,
+        + towards thrust [m]
+    """
+
+    length: float
+    radius: float
+    clearance: float
+    arc_deg: float
+    profile_z: tuple[float, ...]
+    profile_drop: tuple[float, ...]
+    ovality: float
+    pin_height: float
+    cg_height: float
+    cg_offset: float = 0.0
+
+    def __post_init__(self) -> None:
+        _positive("skirt.length", self.length)
+        _positive("skirt.radius", self.radius)
+        _positive("skirt.clearance", self.clearance, 1e-3)
+        _positive("skirt.arc_deg", self.arc_deg, 180.0)
+        z = np.asarray(self.profile_z, float)
+        d = np.asarray(self.profile_drop, float)
+        if z.ndim != 1 or z.shape != d.shape or z.size < 2 or not np.all(np.diff(z) > 0.0):
+            raise InputError("skirt.profile_z", self.profile_z, "increasing, as long as the drops")
+        if not (np.all(np.isfinite(d)) and np.all(d >= 0.0)):
+            raise InputError("skirt.profile_drop", self.profile_drop, ">= 0")
+        if not (math.isfinite(self.ovality) and self.ovality >= 0.0):
+            raise InputError("skirt.ovality", self.ovality, ">= 0")
+        for name in ("pin_height", "cg_height", "cg_offset"):
+            if not math.isfinite(getattr(self, name)):
+                raise InputError(f"skirt.{name}", getattr(self, name), "finite")
+
+    def drop(self, z: np.ndarray) -> np.ndarray:
+        """Barrel drop ``f(z)`` [m]."""
+        return np.interp(z, self.profile_z, self.profile_drop)
+
+
+@dataclass(frozen=True)
+class PistonInertia:
+    """Masses of the secondary motion (paper Eq. 4).
+
+    piston_mass : ``m_pis``, piston with rings, without the pin [kg]
+    pin_mass : ``m_pin`` [kg]
+    piston_inertia : ``I_pis``, about the centre of gravity and the pin direction [kg m^2]
+    """
+
+    piston_mass: float
+    pin_mass: float
+    piston_inertia: float
+
+    def __post_init__(self) -> None:
+        _positive("skirt.piston_mass", self.piston_mass)
+        _positive("skirt.pin_mass", self.pin_mass)
+        _positive("skirt.piston_inertia", self.piston_inertia)
+
+
+@dataclass(frozen=True)
+class SkirtSurfaces:
+    """Skirt and liner surfaces: roughness, asperities, boundary friction.
+
+    sigma_skirt, sigma_liner : RMS roughness of each surface [m]
+    gamma : Peklenik surface-pattern parameter of both [-], 1/3 to 9 (below 1/3 the
+        Patir–Cheng pressure factor vanishes inside the fits' range)
+    n_beta_sigma : asperity group ``n beta sigma`` [-]
+    sigma_over_beta : ``sigma / beta`` [-]
+    composite_modulus : ``E'`` with ``2/E' = (1-nu1^2)/E1 + (1-nu2^2)/E2`` [Pa]
+    boundary_friction : ``mu_f`` on the asperity load [-]
+    """
+
+    sigma_skirt: float
+    sigma_liner: float
+    gamma: float
+    n_beta_sigma: float
+    sigma_over_beta: float
+    composite_modulus: float
+    boundary_friction: float
+
+    def __post_init__(self) -> None:
+        _positive("skirt.sigma_skirt", self.sigma_skirt, 1e-5)
+        _positive("skirt.sigma_liner", self.sigma_liner, 1e-5)
+        if not (1.0 / 3.0 - 1e-12 <= self.gamma <= 9.0):
+            raise InputError("skirt.gamma", self.gamma, "1/3 .. 9")
+        _positive("skirt.n_beta_sigma", self.n_beta_sigma, 1.0)
+        _positive("skirt.sigma_over_beta", self.sigma_over_beta, 1.0)
+        _positive("skirt.composite_modulus", self.composite_modulus)
+        if not (math.isfinite(self.boundary_friction) and 0.0 <= self.boundary_friction < 1.0):
+            raise InputError("skirt.boundary_friction", self.boundary_friction, "0 .. 1")
+
+    @property
+    def sigma(self) -> float:
+        """Composite RMS roughness [m]."""
+        return rough.combined_roughness(self.sigma_skirt, self.sigma_liner)
+
+    def asperities(self) -> rough.AsperityParams:
+        return rough.AsperityParams.from_roughness(
+            self.sigma, self.composite_modulus, self.n_beta_sigma, self.sigma_over_beta
+        )
+
+
+@dataclass(frozen=True)
+class Lubricant:
+    """Oil in the skirt clearance.
+
+    viscosity : dynamic viscosity at the liner temperature [Pa s]
+    oil_film : available oil film on the liner [m]; ``None`` fully flooded. With a
+        film ``h_oil`` the liner carries the flow ``U h_oil`` into the clearance,
+        which fills a gap of mean height ``h_T`` only to the fraction
+        ``theta = min(1, 2 h_oil / h_T)`` (a gap with no pressure gradient carries
+        ``U h_T / 2``). Where ``theta < 1`` the Couette content ``theta h_T = 2 h_oil``
+        is constant, so the partly filled film builds no wedge pressure, and its
+        squeeze and Couette shear are scaled by ``theta``: the film, its load and its
+        friction gather where the skirt comes close to the liner. ``theta`` depends
+        on the gap only, so the model stays continuous in the eccentricities.
+    """
+
+    viscosity: float
+    oil_film: float | None = None
+
+    def __post_init__(self) -> None:
+        _positive("skirt.viscosity", self.viscosity, 10.0)
+        if self.oil_film is not None:
+            _positive("skirt.oil_film", self.oil_film, 1e-3)
+
+
+@dataclass(frozen=True)
+class SkirtParams:
+    """Everything the skirt model needs of an engine."""
+
+    geometry: SkirtGeometry
+    inertia: PistonInertia
+    surfaces: SkirtSurfaces
+    lubricant: Lubricant
+
+
+@dataclass(frozen=True)
+class SkirtNumerics:
+    """Solver settings of the skirt.
+
+    n_circumferential, n_axial : nodes of each land across (arc) and along the
+        sliding (height) [-]
+    cycle_tol : cycles repeat until the largest change of ``e_t``, ``e_b`` between two
+        cycles is at most ``cycle_tol * C`` [-]
+    max_cycles : cycles allowed before :class:`ConvergenceError` [-]
+    newton_tol : a crank step is converged when the Newton correction moves the
+        eccentricities by at most ``newton_tol * C`` [-]; 1e-5 because the tilt is
+        nearly free at low load and step errors add up: at 1e-4 the trace still
+        changed by 3e-3 C from cycle to cycle after eight cycles
+    max_newton : Newton iterations allowed per crank step (and per substep) [-]
+    reynolds_rtol : PSOR tolerance: estimated error over the higher of the two lands'
+        last peak pressures (the land with the lower peak is solved to the same
+        absolute error, up to a relative 1e-3) [-]; 1e-6 puts the force error at
+        millinewtons, against the newtons that ``newton_tol`` allows
+    refresh_ratio : a fresh superposition Jacobian is taken when the least film of a
+        land has changed by more than this factor since the last one [-]
+    scheme : "bdf2" (second order) or "euler" (backward Euler)
+    """
+
+    n_circumferential: int = 60
+    n_axial: int = 40
+    cycle_tol: float = 1e-3
+    max_cycles: int = 12
+    newton_tol: float = 1e-5
+    max_newton: int = 40
+    reynolds_rtol: float = 1e-6
+    refresh_ratio: float = 1.25
+    scheme: Literal["bdf2", "euler"] = "bdf2"
+
+    def __post_init__(self) -> None:
+        if self.n_circumferential < 4 or self.n_axial < 4:
+            raise InputError("skirt.grid", (self.n_circumferential, self.n_axial), ">= 4 x 4")
+        _positive("skirt.cycle_tol", self.cycle_tol, 1.0)
+        _positive("skirt.newton_tol", self.newton_tol, 1.0)
+        if self.max_cycles < 2 or self.max_newton < 2:
+            raise InputError("skirt.max_cycles", self.max_cycles, ">= 2")
+        if self.scheme not in ("bdf2", "euler"):
+            raise InputError("skirt.scheme", self.scheme, "bdf2 | euler")
+        if not self.refresh_ratio > 1.0:
+            raise InputError("skirt.refresh_ratio", self.refresh_ratio, "> 1")
+
+
+# --------------------------------------------------------------------------- #
+# Defaults of the paper engine
+# --------------------------------------------------------------------------- #
+
+_BORE = PAPER_L4.crank_train.bore
+_LENGTH = 0.028
+PAPER_L4_SKIRT = SkirtParams(
+    geometry=SkirtGeometry(
+        length=_LENGTH,
+        radius=0.5 * _BORE,
+        clearance=15e-6,
+        arc_deg=60.0,
+        profile_z=barrel_parabola(_LENGTH, 20e-6, 0.6)[0],
+        profile_drop=barrel_parabola(_LENGTH, 20e-6, 0.6)[1],
+        ovality=0.10e-3,
+        pin_height=0.011,
+        cg_height=0.006,
+        cg_offset=0.0,
+    ),
+    inertia=PistonInertia(
+        piston_mass=PAPER_L4.masses.piston,
+        pin_mass=PAPER_L4.masses.pin,
+        piston_inertia=1.3e-4,
+    ),
+    surfaces=SkirtSurfaces(
+        sigma_skirt=0.4e-6,
+        sigma_liner=0.3e-6,
+        gamma=1.0,
+        n_beta_sigma=0.04,
+        sigma_over_beta=1e-3,
+        composite_modulus=rough.composite_modulus(75e9, 0.33, 110e9, 0.26),
+        boundary_friction=0.1,
+    ),
+    lubricant=Lubricant(viscosity=6.8e-3, oil_film=None),
+)
+
+SKIRT_DEFAULTS: tuple[Default, ...] = (
+    Default(
+        "skirt.length",
+        "28 mm",
+        "0.37 bore: skirt of a 75.5 mm gasoline piston of about "
+        "2000 (compression height about 30 mm, total height about 50 mm)",
+    ),
+    Default("skirt.radius", "37.75 mm", "half the paper's bore, 75.5 mm (Table 1)"),
+    Default(
+        "skirt.clearance",
+        "15 um",
+        "radial, hot running; 10-30 um is the usual range "
+        "for an aluminium piston in a cast-iron bore of 75 mm",
+    ),
+    Default(
+        "skirt.arc_deg",
+        "60 deg",
+        "each land; slipper skirts of the period span 50-80 deg either side of the thrust axis",
+    ),
+    Default(
+        "skirt.profile",
+        "parabola, crown at 0.6 L, 20 um drop at the top (8.9 um at the bottom)",
+        "barrel drops of 10-30 um with the largest diameter below the "
+        "pin are usual; the paper gives no profile",
+    ),
+    Default(
+        "skirt.ovality",
+        "0.10 mm diametral",
+        "g = ovality/4 (1 - cos 2th): 12.5 um radial at the land edges, 30 deg off the thrust axis",
+    ),
+    Default("skirt.pin_height", "11 mm", "pin bore in the upper part of the skirt, 0.4 L"),
+    Default(
+        "skirt.cg_height",
+        "6 mm",
+        "centre of gravity 5 mm above the pin: crown and ring belt outweigh the skirt",
+    ),
+    Default("skirt.cg_offset", "0 mm", "symmetric piston"),
+    Default(
+        "skirt.piston_mass",
+        "0.240 kg",
+        "solver.presets: paper Table 1 assembly 0.305 kg less the pin",
+    ),
+    Default("skirt.pin_mass", "0.065 kg", "solver.presets"),
+    Default(
+        "skirt.piston_inertia",
+        "1.3e-4 kg m^2",
+        "0.240 kg with a radius of gyration of 23 mm (0.3 bore) about the pin direction",
+    ),
+    Default("skirt.sigma_skirt", "0.4 um", "fine-turned, coated aluminium skirt (RMS)"),
+    Default(
+        "skirt.sigma_liner", "0.3 um", "plateau-honed cast-iron liner (RMS); composite sigma 0.5 um"
+    ),
+    Default(
+        "skirt.gamma",
+        "1",
+        "isotropic; the only row of the Patir-Cheng shear-stress "
+        "fits confirmed in solver.lubrication.roughness",
+    ),
+    Default(
+        "skirt.n_beta_sigma",
+        "0.04",
+        "Greenwood-Tripp's range for engineering "
+        "surfaces, 0.03-0.05 (solver.lubrication.roughness)",
+    ),
+    Default("skirt.sigma_over_beta", "1e-3", "honed liners, 1e-4-1e-3 (same source)"),
+    Default(
+        "skirt.composite_modulus",
+        "98 GPa",
+        "aluminium skirt (75 GPa, 0.33) on grey "
+        "cast iron (110 GPa, 0.26), paper convention 2/E' = sum (1-nu^2)/E",
+    ),
+    Default(
+        "skirt.boundary_friction", "0.1", "lubricated aluminium on cast iron in boundary contact"
+    ),
+    Default(
+        "skirt.viscosity",
+        "6.8 mPa s",
+        "SAE 5W-30 (65 cSt at 40 C, 10.5 cSt at 100 C, "
+        "Walther fit) at a 110 C liner: 8.5 cSt, 0.79 g/cm3",
+    ),
+    Default("skirt.oil_film", "flooded", "MODEL §6: fully flooded by default"),
+)
+
+
+# --------------------------------------------------------------------------- #
+# One land
+# --------------------------------------------------------------------------- #
+
+
+@dataclass(frozen=True)
+class LandForces:
+    """Film integrals of one land on the skirt.
+
+    hydro_force, contact_force : lateral, + towards thrust [N]
+    hydro_moment, contact_moment : about the pin, counter-clockwise [N m]
+    friction, friction_moment : hydrodynamic shear plus boundary friction along the
+        skirt axis, + towards the crank [N], and its moment about the pin [N m]
+    hydro_friction : the shear part of ``friction`` [N]
+    min_film : least nominal gap [m]
+    """
+
+    hydro_force: float
+    hydro_moment: float
+    contact_force: float
+    contact_moment: float
+    friction: float
+    friction_moment: float
+    hydro_friction: float
+    min_film: float
+
+
+@dataclass(frozen=True)
+class FilmForces:
+    """Both lands at one instant (:func:`film_forces`)."""
+
+    thrust: LandForces
+    antithrust: LandForces
+
+
+def sor_omega(nx: int, nz: int) -> float:
+    """Fixed PSOR factor for a land of ``nx x nz`` nodes.
+
+    Young's optimum ``2/(1 + sqrt(1 - rho^2))`` for the 5-point operator whose Jacobi
+    radius is ``rho = 1 - (pi^2/4)(1/mx^2 + 1/mz^2)``, on a pressurised zone of
+    two thirds of the land each way (``mx = 2(nx-1)/3``): the cavitated part is
+    pinned. Measured at 60 x 40 from a neighbouring state: 65-110 sweeps at this
+    factor (1.81), 90-130 at 1.9, about 300 at the 1.95-1.99 that the adaptive
+    factor of :func:`solver.lubrication.reynolds.solve` reaches on these films.
+    """
+    mx, mz = 2.0 * (nx - 1) / 3.0, 2.0 * (nz - 1) / 3.0
+    rho = 1.0 - 0.25 * math.pi**2 * (1.0 / mx**2 + 1.0 / mz**2)
+    return 2.0 / (1.0 + math.sqrt(max(1.0 - rho * rho, 1e-12)))
+
+
+_H_CONTACT = 8.0
+"""Above this film ratio the asperity pressure (below 1e-16 of its value at H = 0),
+``h_T - h`` and ``1 - dh_T/dh`` (below 1e-15) are taken as zero and not evaluated."""
+_MAX_BACKTRACKS = 6
+"""Step halvings allowed per crank step when a Newton step raises the residual."""
+_H_FS = 7.0
+"""Above this ratio the Patir–Cheng roughness shear factor is zero as published."""
+
+
+class _Eval:
+    """One land solved at one state: its forces and what the Jacobian needs."""
+
+    __slots__ = (
+        "H",
+        "couette",
+        "dhdt",
+        "dp",
+        "fill",
+        "forces",
+        "h",
+        "hx",
+        "hz",
+        "pc",
+        "poiseuille",
+        "problem",
+        "slope",
+        "solution",
+        "state",
+        "unfloored",
+    )
+
+
+@dataclass
+class _Timer:
+    film: float = 0.0
+    psor: float = 0.0
+    jacobian: float = 0.0
+
+
+class _Land:
+    """A land's grid and the parts of its film that do not move."""
+
+    def __init__(
+        self, side: float, params: SkirtParams, numerics: SkirtNumerics, cp: float, timer: _Timer
+    ):
+        g = params.geometry
+        s = params.surfaces
+        self.side = side
+        self.sigma = s.sigma
+        self.gamma = s.gamma
+        # Reynolds in the skirt's frame: the liner moves (surface 1 of phi_s); the shear
+        # on the skirt: the skirt moves relative to the liner (surface 1 of phi_fs)
+        self.sig_liner, self.sig_skirt = s.sigma_liner, s.sigma_skirt
+        self.eta = params.lubricant.viscosity
+        self.oil = params.lubricant.oil_film
+        self.mu = s.boundary_friction
+        asp = s.asperities()
+        self.kpc = asp.pressure_coefficient * asp.composite_modulus
+        half = 0.5 * g.radius * math.radians(g.arc_deg)
+        nx, nz = numerics.n_circumferential, numerics.n_axial
+        self.grid = rey.Grid2D(
+            rey.Grid1D.uniform(2.0 * half, nx, start=-half), rey.Grid1D.uniform(g.length, nz)
+        )
+        th = self.grid.x.nodes / g.radius
+        z = self.grid.z.nodes
+        self.cos = np.cos(th)[:, None]
+        self.shape = ((1.0 - z / g.length)[None, :], (z / g.length)[None, :])
+        ovality = 0.25 * g.ovality * (1.0 - np.cos(2.0 * th))
+        self.h0 = g.clearance + g.drop(z)[None, :] + ovality[:, None]
+        self.dh = tuple(side * self.cos * n for n in self.shape)  # dh/de_t, dh/de_b
+        self.area = self.grid.areas
+        self.wcos = self.cos * self.area
+        self.arm = (g.pin_height - z)[None, :]
+        self.dz = self.grid.z.spacing[None, :]
+        self.dx = self.grid.x.spacing[:, None]
+        self.wx = self.grid.x.widths[:, None]
+        self.wz = self.grid.z.widths[None, :]
+        self.farm = side * g.radius * self.cos + cp  # arm of an axial force about the pin
+        self.rtol = numerics.reynolds_rtol
+        self.omega = sor_omega(nx, nz)
+        self.timer = timer
+        self.last: _Eval | None = None
+        self.units: np.ndarray | None = None  # pressure per unit (U, v_t, v_b, e_t, e_b)
+        self.accepted: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+        self.first = False
+
+    def gap(self, e: np.ndarray) -> np.ndarray:
+        return self.h0 + e[0] * self.dh[0] + e[1] * self.dh[1]
+
+    def fill(self, ht: np.ndarray) -> np.ndarray:
+        """Film fraction of a starved clearance (:class:`Lubricant`), 1 when flooded."""
+        if self.oil is None:
+            return np.ones_like(ht)
+        return np.minimum(1.0, 2.0 * self.oil / np.maximum(ht, 1e-3 * self.sigma))
+
+    def accept(self) -> None:
+        """The last evaluation ends a crank step: keep its pressure for the next start."""
+        assert self.last is not None
+        self.accepted = (self.accepted[1], self.last.solution.p)
+        self.first = True
+
+    def _warm(self, state: np.ndarray) -> rey.ReynoldsSolution | None:
+        """A start for PSOR: at a step's first iteration the pressures of the last two
+        steps extrapolated in time; then the last pressure moved along the unit fields
+        of the last Jacobian by the change of state."""
+        last = self.last
+        if last is None:
+            return None
+        old, new = self.accepted
+        if self.first and old is not None and new is not None:
+            p = np.maximum(2.0 * new - old, 0.0)
+        elif self.units is not None:
+            p = np.maximum(last.solution.p + np.tensordot(state - last.state, self.units, 1), 0.0)
+        else:
+            p = last.solution.p
+        self.first = False
+        return replace(last.solution, p=p)
+
+    @property
+    def peak(self) -> float:
+        """Peak film pressure of the last solve [Pa] (0 before the first)."""
+        return 0.0 if self.last is None else float(self.last.solution.p.max())
+
+    def settings(self, p_ref: float) -> rey.ReynoldsSettings:
+        """PSOR settings for an absolute error of ``reynolds_rtol * p_ref``."""
+        peak = self.peak
+        rtol = self.rtol if peak <= 0.0 else self.rtol * max(p_ref / peak, 1.0)
+        if peak <= 0.0 and p_ref > 0.0:
+            rtol = 1e-3
+        return rey.ReynoldsSettings(rtol=min(rtol, max(self.rtol, 1e-3)), omega=self.omega)
+
+    def evaluate(
+        self,
+        e: np.ndarray,
+        v: np.ndarray,
+        piston_speed: float,
+        warm: bool = True,
+        p_ref: float = 0.0,
+    ) -> _Eval:
+        """Solve the land at eccentricities ``e``, their rates ``v`` [m, m/s] and the
+        piston speed ``dY/dt`` [m/s]; ``p_ref`` sets the PSOR tolerance
+        (:meth:`settings`), 0 for ``reynolds_rtol`` itself."""
+        t0 = time.perf_counter()
+        sig = self.sigma
+        speed = -piston_speed  # the liner, in the skirt's frame
+        state = np.array([speed, v[0], v[1], e[0], e[1]])
+        h = self.gap(e)
+        H = h / sig
+        Hf = np.maximum(H, H_FLOOR)
+        hf = sig * Hf
+        ht = h.copy()
+        slope = np.ones_like(H)
+        near = H < _H_CONTACT
+        if near.any():
+            ht[near] = sig * np.asarray(rough.expected_gap(H[near]))
+            slope[near] = np.asarray(rough.expected_gap_slope(H[near]))
+        phx = np.asarray(rough.phi_x(Hf, self.gamma))
+        phz = phx if self.gamma == 1.0 else np.asarray(rough.phi_z(Hf, self.gamma))
+        with np.errstate(over="ignore"):  # the fit's unused branch overflows at large H
+            phs = np.asarray(rough.phi_s(Hf, self.gamma, self.sig_liner, self.sig_skirt))
+        fill = self.fill(ht)
+        dhdt = v[0] * self.dh[0] + v[1] * self.dh[1]
+        hx = 0.5 * (hf[1:] + hf[:-1])
+        hz = 0.5 * (hf[:, 1:] + hf[:, :-1])
+        cond_x = 0.5 * (phx[1:] + phx[:-1]) * hx**3 / (12.0 * self.eta)
+        cond_z = 0.5 * (phz[:, 1:] + phz[:, :-1]) * hz**3 / (12.0 * self.eta)
+        c = fill * (ht + sig * phs)
+        content = 0.5 * (c[:, 1:] + c[:, :-1])
+        problem = rey.Reynolds2D(self.grid, cond_x, cond_z, content, speed, fill * slope * dhdt)
+        t1 = time.perf_counter()
+        sol = rey.solve(problem, self.settings(p_ref), self._warm(state) if warm else None)
+        t2 = time.perf_counter()
+        p = sol.p
+        # shear on the skirt, which moves at +dY/dt relative to the liner
+        Hz = hz / sig
+        phf = np.asarray(rough.phi_f(Hz))
+        phfs = np.zeros_like(Hz)
+        rough_z = Hz < _H_FS
+        if rough_z.any():
+            phfs[rough_z] = rough.phi_fs(Hz[rough_z], self.gamma, self.sig_skirt, self.sig_liner)
+        phfp = np.asarray(rough.phi_fp(Hz, self.gamma))
+        couette = -self.eta * piston_speed / hz * (phf + phfs) * self.dz * self.wx
+        if self.oil is not None:
+            couette = couette * 0.5 * (fill[:, 1:] + fill[:, :-1])
+        poiseuille = -phfp * 0.5 * hz * self.wx
+        dp = np.diff(p, axis=1)
+        shear = couette + poiseuille * dp
+        pc = np.zeros_like(H)
+        if near.any():
+            pc[near] = self.kpc * np.asarray(rough.greenwood_tripp(2.5, H[near]))
+        boundary = -self.mu * float(np.sign(piston_speed)) * pc * self.area
+        s = self.side
+        pw = p * self.wcos
+        cw = pc * self.wcos
+        ffh = float(np.sum(shear))
+        out = _Eval()
+        out.forces = LandForces(
+            hydro_force=s * float(np.sum(pw)),
+            hydro_moment=-s * float(np.sum(pw * self.arm)),
+            contact_force=s * float(np.sum(cw)),
+            contact_moment=-s * float(np.sum(cw * self.arm)),
+            friction=ffh + float(np.sum(boundary)),
+            friction_moment=float(np.sum(self.farm * shear) + np.sum(self.farm * boundary)),
+            hydro_friction=ffh,
+            min_film=float(h.min()),
+        )
+        out.problem, out.solution, out.state = problem, sol, state
+        out.H, out.h, out.hx, out.hz, out.slope, out.pc = H, h, hx, hz, slope, pc
+        out.couette, out.poiseuille, out.dp = couette, poiseuille, dp
+        out.unfloored = H > H_FLOOR
+        out.dhdt = dhdt
+        out.fill = fill
+        self.last = out
+        self.timer.film += (t1 - t0) + (time.perf_counter() - t2)
+        self.timer.psor += t2 - t1
+        return out
+
+    def _outputs(self, u: np.ndarray, poiseuille: np.ndarray) -> np.ndarray:
+        """(F, M, F_f, M_f) of a pressure field ``u`` (fluid part only)."""
+        s = self.side
+        uw = u * self.wcos
+        du = poiseuille * np.diff(u, axis=1)
+        return np.array(
+            [s * np.sum(uw), -s * np.sum(uw * self.arm), np.sum(du), np.sum(self.farm * du)]
+        )
+
+    def jacobian(self, ev: _Eval) -> np.ndarray:
+        """d(F, M, F_f, M_f)/d(v_t, v_b, e_t, e_b), shape (4, 4).
+
+        The fluid part from :func:`solver.lubrication.reynolds.superpose` on the
+        cavitated set of ``ev``: unit inputs for the two squeeze velocities and,
+        for the two eccentricities, the change of the discrete equation with the
+        gap at the present pressure (conductances ``h^3``, Couette content ``h_T``,
+        the squeeze factor ``dh_T/dh``; the flow factors' own slopes are left out);
+        the asperities analytically (``dF_5/2/dH = -5/2 F_3/2``).
+        """
+        t0 = time.perf_counter()
+        pb, p = ev.problem, ev.solution.p
+        speed = pb.speed
+        pdf = np.exp(-0.5 * ev.H**2) / math.sqrt(2.0 * math.pi)
+        full = ev.fill >= 1.0
+        dhdt = ev.dhdt
+        inputs = [rey.UnitInput(content=pb.content)]
+        inputs += [rey.UnitInput(squeeze=ev.fill * ev.slope * dh) for dh in self.dh]
+        dhz, dhx = [], []
+        for dh in self.dh:
+            dhf = np.where(ev.unfloored, dh, 0.0)
+            dhz.append(0.5 * (dhf[:, 1:] + dhf[:, :-1]))
+            dhx.append(0.5 * (dhf[1:] + dhf[:-1]))
+            dcz = 3.0 * pb.cond_z / ev.hz * dhz[-1]
+            dcx = 3.0 * pb.cond_x / ev.hx * dhx[-1]
+            qz = dcz * (p[:, :-1] - p[:, 1:]) / self.dz * self.wx
+            qx = dcx * (p[:-1] - p[1:]) / self.dx * self.wz
+            out = np.zeros_like(p)
+            out[:, :-1] += qz
+            out[:, 1:] -= qz
+            out[:-1] += qx
+            out[1:] -= qx
+            dht = np.where(full, ev.slope * dh, 0.0)  # theta h_T = 2 h_oil where not full
+            inputs.append(
+                rey.UnitInput(
+                    content=speed * 0.5 * (dht[:, 1:] + dht[:, :-1]),
+                    squeeze=out / self.area + ev.fill * pdf / self.sigma * dh * dhdt,
+                )
+            )
+        sup = rey.superpose(pb, ev.solution, inputs)
+        self.units = sup.unit
+        jac = np.zeros((4, 4))
+        for k in range(4):
+            jac[:, k] = self._outputs(sup.unit[1 + k], ev.poiseuille)
+        s = self.side
+        sgn = float(np.sign(-speed))
+        dpc = np.zeros_like(ev.H)
+        near = ev.H < _H_CONTACT
+        if near.any():
+            dpc[near] = (
+                -2.5 * self.kpc / self.sigma * np.asarray(rough.greenwood_tripp(1.5, ev.H[near]))
+            )
+        couette_power = 1.0 + (1.0 - 0.5 * (full[:, 1:] + full[:, :-1]))
+        for k, dh in enumerate(self.dh):
+            # shear: Couette ~ theta/h, Poiseuille h/2 dp/dz at the present pressure
+            dshear = -ev.couette * couette_power / ev.hz * dhz[k]
+            dshear = dshear + ev.poiseuille / ev.hz * dhz[k] * ev.dp
+            dcw = dpc * dh * self.wcos
+            db = -self.mu * sgn * dpc * dh * self.area
+            jac[:, 2 + k] += (
+                s * np.sum(dcw),
+                -s * np.sum(dcw * self.arm),
+                np.sum(dshear) + np.sum(db),
+                np.sum(self.farm * dshear) + np.sum(self.farm * db),
+            )
+        self.timer.jacobian += time.perf_counter() - t0
+        return jac
+
+
+# --------------------------------------------------------------------------- #
+# The cycle
+# --------------------------------------------------------------------------- #
+
+
+@dataclass
+class _Stats:
+    evaluations: int = 0
+    jacobians: int = 0
+    newton: int = 0
+    steps: int = 0
+    max_newton: int = 0
+    substeps: int = 0
+    t_total: float = 0.0
+    timer: _Timer = field(default_factory=_Timer)
+    iterations: list[int] = field(default_factory=list)
+
+
+class _Model:
+    """Both lands of one solve and the counters."""
+
+    def __init__(self, params: SkirtParams, numerics: SkirtNumerics, cp: float):
+        self.stats = _Stats()
+        self.lands = (
+            _Land(-1.0, params, numerics, cp, self.stats.timer),
+            _Land(1.0, params, numerics, cp, self.stats.timer),
+        )
+
+    def evaluate(self, e: np.ndarray, v: np.ndarray, piston_speed: float) -> list[_Eval]:
+        self.stats.evaluations += 1
+        p_ref = max(land.peak for land in self.lands)
+        return [land.evaluate(e, v, piston_speed, p_ref=p_ref) for land in self.lands]
+
+    def accept(self) -> None:
+        for land in self.lands:
+            land.accept()
+
+    def jacobian(self, evals: list[_Eval]) -> np.ndarray:
+        self.stats.jacobians += 1
+        return sum(
+            (land.jacobian(ev) for land, ev in zip(self.lands, evals, strict=True)),
+            np.zeros((4, 4)),
+        )
+
+
+def _sum_forces(evals: list[_Eval]) -> np.ndarray:
+    """(F, M, F_f, M_f) of both lands, fluid plus contact."""
+    f = np.zeros(4)
+    for ev in evals:
+        lf = ev.forces
+        f += (
+            lf.hydro_force + lf.contact_force,
+            lf.hydro_moment + lf.contact_moment,
+            lf.friction,
+            lf.friction_moment,
+        )
+    return f
+
+
+def mass_matrix(params: SkirtParams) -> np.ndarray:
+    """Left side of the equation of motion in ``e_t''``, ``e_b''`` [kg, kg m]."""
+    g, m = params.geometry, params.inertia
+    L, a, b = g.length, g.pin_height, g.cg_height
+    mp, mn, inertia = m.piston_mass, m.pin_mass, m.piston_inertia
+    return np.array(
+        [
+            [mn * (1 - a / L) + mp * (1 - b / L), mn * a / L + mp * b / L],
+            [-inertia / L - mp * (a - b) * (1 - b / L), inertia / L - mp * (a - b) * b / L],
+        ]
+    )
+
+
+def film_forces(
+    e_top: float,
+    e_bottom: float,
+    de_top: float = 0.0,
+    de_bottom: float = 0.0,
+    piston_speed: float = 0.0,
+    params: SkirtParams = PAPER_L4_SKIRT,
+    numerics: SkirtNumerics | None = None,
+    pin_offset: float = 0.0,
+) -> FilmForces:
+    """Film and contact forces of both lands at one state, solved from nothing.
+
+    e_top, e_bottom : eccentricities, + towards thrust [m]
+    de_top, de_bottom : their rates [m/s]
+    piston_speed : ``dY/dt``, + towards the crank [m/s]
+    pin_offset : ``C_p`` for the friction moment arm [m]
+    """
+    model = _Model(params, numerics or SkirtNumerics(), pin_offset)
+    e = np.array([e_top, e_bottom], float)
+    v = np.array([de_top, de_bottom], float)
+    thrust, anti = (land.evaluate(e, v, piston_speed, warm=False) for land in model.lands)
+    return FilmForces(thrust.forces, anti.forces)
+
+
+def _history(scheme: str, e, e_prev, v, v_prev):
+    """BDF coefficients: ``e = e_hist + beta dt v``, ``e'' = (alpha v - a_hist)/dt``."""
+    if scheme == "euler" or e_prev is None:
+        return 1.0, v.copy(), e.copy(), 1.0
+    return 1.5, 0.5 * (4.0 * v - v_prev), (4.0 * e - e_prev) / 3.0, 2.0 / 3.0
+
+
+def _guarded(fn, args, deg: float, cycle: int):
+    """Run a film solve; a kernel that fails (or is handed a diverged state) becomes
+    the component's :class:`ConvergenceError`, with where it happened."""
+    try:
+        return fn(*args)
+    except (rey.ConvergenceError, InputError, np.linalg.LinAlgError) as exc:
+        raise ConvergenceError(
+            f"skirt: film solve failed at {deg:g} deg in cycle {cycle}: {exc}"
+        ) from exc
+
+
+def _limit(model: _Model, de: np.ndarray, evals: list[_Eval]) -> float:
+    """Largest fraction of a Newton step that closes no land's gap by more than half
+    of its least film (or of sigma, whichever is larger)."""
+    lam = 1.0
+    for land, ev in zip(model.lands, evals, strict=True):
+        dh = de[0] * land.dh[0] + de[1] * land.dh[1]
+        closing = float(np.max(-dh))
+        if closing > 0.0:
+            lam = min(lam, 0.5 * max(ev.forces.min_film, land.sigma) / closing)
+    return lam
+
+
+class _StepFailed(Exception):
+    """Newton did not converge on one (sub)step: ``correction`` is its last [m]."""
+
+    def __init__(self, correction: float):
+        self.correction = correction
+
+
+class _Stepper:
+    """Newton on the eccentricity velocities for one implicit step (MODEL §6).
+
+    The residual of the equation of motion at the step's end,
+    ``r(v) = mass (alpha v - a_hist)/dt - Q(e_hist + beta dt v, v)``, with the
+    Jacobian ``mass alpha/dt - dQ/dv - beta dt dQ/de`` from
+    :meth:`_Model.jacobian`, kept between steps and updated by Broyden's rule;
+    a fresh one when the least films have drifted by ``refresh_ratio`` since the
+    last, when the previous step took more than two iterations, or when an
+    iteration does not halve the residual. A step that raises the residual is
+    halved (up to ``_MAX_BACKTRACKS`` times); no step closes a gap by more than
+    half its least film (:func:`_limit`).
+    """
+
+    def __init__(self, model: _Model, params: SkirtParams, numerics: SkirtNumerics, cp: float):
+        self.model = model
+        self.num = numerics
+        self.mass = mass_matrix(params)
+        self.length = params.geometry.length
+        self.tol = numerics.newton_tol * params.geometry.clearance
+        self.cp, self.cg = cp, params.geometry.cg_offset
+        self.jac: np.ndarray | None = None
+        self.jac_films = np.ones(2)
+        self.last_iters = 0
+
+    def solve(self, hist, dt: float, v0: np.ndarray, load, where: tuple[float, int]):
+        """One step to the instant of ``load = (F_gas + F_pis + F_pin, C_p F_gas -
+        C_g F_pis, tan beta, dY/dt)``; ``hist = (alpha, a_hist, e_hist, beta)``.
+        Returns ``(e, v, evals, forces)``; raises :class:`_StepFailed`."""
+        alpha, a_hist, e_hist, beta = hist
+        axial, moment, tanb, yd = load
+        model, num, mass = self.model, self.num, self.mass
+        bdt = beta * dt
+        vk = v0.copy()
+        fresh_at = -2
+        backtracks = 0
+        prev_r = prev_v = None
+        r_prev = math.inf
+        correction = math.inf
+        for it in range(num.max_newton):
+            ek = e_hist + bdt * vk
+            evals = _guarded(model.evaluate, (ek, vk, yd), *where)
+            f = _sum_forces(evals)
+            q = np.array([f[0] + (f[2] + axial) * tanb, f[1] + f[3] + moment])
+            r = mass @ (alpha * vk - a_hist) / dt - q
+            r_norm = math.hypot(r[0], r[1] / self.length)
+            if prev_v is not None and r_norm > r_prev and backtracks < _MAX_BACKTRACKS:
+                backtracks += 1  # the step made it worse: halve it
+                vk = prev_v + 0.5 * (vk - prev_v)
+                continue
+            films = np.maximum([ev.forces.min_film for ev in evals], model.lands[0].sigma)
+            drift = np.max(np.maximum(films / self.jac_films, self.jac_films / films))
+            stale = self.jac is None or (
+                (it == 0 and (self.last_iters > 2 or drift > num.refresh_ratio))
+                or (it > 0 and r_norm > 0.5 * r_prev and it - fresh_at > 1)
+            )
+            if stale:
+                jq = _guarded(model.jacobian, (evals,), *where)
+                dq = np.array([jq[0] + tanb * jq[2], jq[1] + jq[3]])
+                self.jac = mass * alpha / dt - dq[:, :2] - bdt * dq[:, 2:]
+                self.jac_films = films
+                fresh_at = it
+            elif prev_r is not None and prev_v is not None:
+                dv = vk - prev_v
+                self.jac = self.jac + np.outer(r - prev_r - self.jac @ dv, dv) / float(dv @ dv)
+            assert self.jac is not None
+            step = -np.linalg.solve(self.jac, r)
+            correction = bdt * float(np.max(np.abs(step)))
+            if correction <= self.tol:
+                self.last_iters = it + 1
+                model.stats.newton += it + 1
+                model.stats.max_newton = max(model.stats.max_newton, it + 1)
+                return ek, vk, evals, f
+            lam = _limit(model, bdt * step, evals)
+            prev_r, prev_v, r_prev = r, vk, r_norm
+            vk = vk + lam * step
+        self.last_iters = num.max_newton
+        model.stats.newton += num.max_newton
+        raise _StepFailed(correction)
+
+
+_MAX_SUBSTEPS = 16
+"""A crank step whose Newton iteration fails is retried as 2, 4, ... this many
+backward-Euler substeps, the load interpolated linearly across the step."""
+
+
+def solve_skirt(
+    state: CrankTrainState,
+    params: SkirtParams = PAPER_L4_SKIRT,
+    numerics: SkirtNumerics | None = None,
+) -> ComponentResult:
+    """Secondary motion and friction of the skirt over the cycle (MODEL §6).
+
+    state : the crank train of the case (kinematics, gas force, rod angle, ``C_p``)
+    params : skirt, piston and surfaces; numerics : grid and tolerances
+
+    Returns the series of :data:`solver.result.SERIES` (``skirt_*``), the cycle-mean
+    friction power ``|F_f dY/dt|`` and the friction work per cycle, the slap energy
+    in ``extras`` and the cycle count and residual in ``convergence``. Raises
+    :class:`ConvergenceError` when a crank step does not converge even in
+    ``_MAX_SUBSTEPS`` substeps, or the cycle does not repeat in ``max_cycles``.
+    """
+    num = numerics or SkirtNumerics()
+    t_start = time.perf_counter()
+    m = params.inertia
+    cp, cg = state.geom.pin_offset, params.geometry.cg_offset
+    model = _Model(params, num, cp)
+    stepper = _Stepper(model, params, num, cp)
+    stats = model.stats
+    kin = state.kin
+    n = state.crank_deg.size
+    dt = state.step / kin.omega
+    fgas = np.asarray(state.forces.gas_force, float)
+    fpis = -m.piston_mass * np.asarray(kin.Ydd, float)
+    fpin = -m.pin_mass * np.asarray(kin.Ydd, float)
+    loads = np.array([fgas + fpis + fpin, cp * fgas - cg * fpis, np.tan(kin.beta), kin.Yd])
+    clear = params.geometry.clearance
+
+    e, v = np.zeros(2), np.zeros(2)
+    e_prev: np.ndarray | None = None
+    v_prev: np.ndarray | None = None
+    v_prev2: np.ndarray | None = None
+    previous: np.ndarray | None = None
+    residual = math.inf
+    cycles = 0
+    tr: dict[str, np.ndarray] = {}
+    for cycles in range(1, num.max_cycles + 1):
+        tr = {k: np.zeros((n, 2)) for k in ("e", "v")}
+        tr |= {k: np.zeros(n) for k in ("hmin_t", "hmin_a", "fh", "fc", "ff")}
+        for k in range(n):
+            where = (float(state.crank_deg[k]), cycles)
+            hist = _history(num.scheme, e, e_prev, v, v_prev)
+            # start from the velocities extrapolated (quadratically once possible)
+            if v_prev is None:
+                v0 = v.copy()
+            elif v_prev2 is None:
+                v0 = 2.0 * v - v_prev
+            else:
+                v0 = 3.0 * v - 3.0 * v_prev + v_prev2
+            try:
+                ek, vk, evals, f = stepper.solve(hist, dt, v0, loads[:, k], where)
+            except _StepFailed as failed:
+                ek, vk, evals, f = _substeps(stepper, e, v, dt, loads, k, where, failed)
+            model.accept()
+            stats.iterations.append(stepper.last_iters)
+            stats.steps += 1
+            v_prev2 = v_prev
+            e_prev, v_prev = e, v
+            e, v = ek, vk
+            tr["e"][k] = e
+            tr["v"][k] = v
+            tr["hmin_t"][k] = evals[0].forces.min_film
+            tr["hmin_a"][k] = evals[1].forces.min_film
+            tr["fh"][k] = evals[0].forces.hydro_force + evals[1].forces.hydro_force
+            tr["fc"][k] = evals[0].forces.contact_force + evals[1].forces.contact_force
+            tr["ff"][k] = f[2]
+        if previous is not None:
+            residual = float(np.max(np.abs(tr["e"] - previous))) / clear
+            if residual <= num.cycle_tol:
+                break
+        previous = tr["e"]
+    else:
+        raise ConvergenceError(
+            f"skirt: the cycle did not repeat within {num.max_cycles} cycles (last change "
+            f"{residual:.2e} C, tolerance {num.cycle_tol:.1e} C)"
+        )
+    stats.t_total = time.perf_counter() - t_start
+    return _result(state, params, tr, cycles, residual, stats)
+
+
+def _substeps(stepper: _Stepper, e, v, dt, loads, k, where, failed: _StepFailed):
+    """Retry the step to index ``k`` in 2, 4, ... backward-Euler substeps."""
+    before = loads[:, k - 1]  # k = 0: the previous cycle's last instant (periodic)
+    parts = 2
+    while parts <= _MAX_SUBSTEPS:
+        stepper.model.stats.substeps += 1
+        try:
+            es, vs = e, v
+            for j in range(1, parts + 1):
+                frac = j / parts
+                load = (1.0 - frac) * before + frac * loads[:, k]
+                hist = (1.0, vs, es, 1.0)
+                es, vs, evals, f = stepper.solve(hist, dt / parts, vs, load, where)
+            return es, vs, evals, f
+        except _StepFailed as again:
+            failed = again
+            parts *= 2
+    clear = stepper.tol / stepper.num.newton_tol
+    raise ConvergenceError(
+        f"skirt: Newton did not converge at {where[0]:g} deg in cycle {where[1]}, not even "
+        f"in {_MAX_SUBSTEPS} substeps of {stepper.num.max_newton} iterations (last "
+        f"correction {failed.correction / clear:.2e} C, tolerance {stepper.num.newton_tol:.1e} C)"
+    )
+
+
+def _result(state, params, tr, cycles, residual, stats: _Stats) -> ComponentResult:
+    g, m = params.geometry, params.inertia
+    L, a, b = g.length, g.pin_height, g.cg_height
+    e, v = tr["e"], tr["v"]
+    yd = np.asarray(state.kin.Yd, float)
+    power = np.abs(tr["ff"] * yd)
+    cycle_time = state.cycle_time
+    power_loss = float(np.mean(power))
+    # the samples are periodic and uniform: the rectangle rule is the trapezoidal rule
+    friction_work = power_loss * cycle_time
+    series = {
+        "skirt_e_top": e[:, 0].copy(),
+        "skirt_e_bottom": e[:, 1].copy(),
+        "skirt_tilt": (e[:, 1] - e[:, 0]) / L,
+        "skirt_min_film": np.minimum(tr["hmin_t"], tr["hmin_a"]),
+        "skirt_min_film_thrust": tr["hmin_t"].copy(),
+        "skirt_min_film_antithrust": tr["hmin_a"].copy(),
+        "skirt_hydro_force": tr["fh"].copy(),
+        "skirt_contact_force": tr["fc"].copy(),
+        "skirt_friction": tr["ff"].copy(),
+        "skirt_power": power,
+    }
+    # lateral kinetic energy; each side change (the pin crossing the bore axis) ends
+    # in an impact that dissipates the most the motion carried on the way over
+    xp = e[:, 0] * (1 - a / L) + e[:, 1] * a / L
+    vg = v[:, 0] * (1 - b / L) + v[:, 1] * b / L
+    vp = v[:, 0] * (1 - a / L) + v[:, 1] * a / L
+    wt = (v[:, 1] - v[:, 0]) / L
+    kinetic = 0.5 * (m.piston_mass * vg**2 + m.pin_mass * vp**2 + m.piston_inertia * wt**2)
+    slap, changes = slap_energy(xp, kinetic)
+    steps = max(stats.steps, 1)
+    convergence = {
+        "cycles": float(cycles),
+        "residual": float(residual),
+        "newton_mean": stats.newton / steps,
+        "newton_max": float(stats.max_newton),
+        "reynolds_solves": float(2 * stats.evaluations),
+        "jacobians": float(stats.jacobians),
+        "substep_retries": float(stats.substeps),
+        "side_changes": float(changes),
+        "wall_s": stats.t_total,
+        "psor_s": stats.timer.psor,
+        "film_s": stats.timer.film,
+        "jacobian_s": stats.timer.jacobian,
+    }
+    return ComponentResult(
+        name="skirt",
+        series=series,
+        power_loss=power_loss,
+        friction_work=friction_work,
+        extras={"slap_energy_J": slap},
+        convergence=convergence,
+    )
+
+
+def slap_energy(position: np.ndarray, kinetic: np.ndarray) -> tuple[float, int]:
+    """Energy of the lateral impacts over a periodic cycle [J] and their number.
+
+    position : lateral position whose sign is the side of the bore [m]
+    kinetic : lateral kinetic energy at the same instants [J]
+
+    At each side change the skirt crosses the clearance and is stopped by the film
+    on the far side: the largest kinetic energy between that change and the next
+    is taken as dissipated.
+    """
+    side = np.sign(position)
+    nz = np.flatnonzero(side != 0)
+    if nz.size == 0:
+        return 0.0, 0
+    side = side[nz]
+    change = np.flatnonzero(side != np.roll(side, 1))
+    if change.size == 0:
+        return 0.0, 0
+    starts = nz[change]
+    total = 0.0
+    for j, s0 in enumerate(starts):
+        s1 = starts[(j + 1) % starts.size]
+        idx = np.arange(s0, s1 if s1 > s0 else s1 + position.size) % position.size
+        total += float(np.max(kinetic[idx]))
+    return total, int(starts.size)
+
+
+def skirt_component(state: CrankTrainState, case) -> ComponentResult:
+    """The skirt for ``run_case`` (``solver.case.COMPONENT_SOLVERS``).
+
+    The engine's ``skirt`` (a :class:`SkirtParams`) if it has one, else
+    :data:`PAPER_L4_SKIRT`; the options' ``skirt_numerics`` if they have one, else
+    :class:`SkirtNumerics` defaults.
+    """
+    params = case.engine.skirt or PAPER_L4_SKIRT
+    numerics = getattr(case.options, "skirt_numerics", None)
+    return solve_skirt(state, params, numerics)
+
+
+def with_changes(params: SkirtParams, **changes) -> SkirtParams:
+    """``params`` with fields of its groups replaced, e.g.
+    ``with_changes(p, clearance=20e-6, viscosity=5e-3)``."""
+    groups = {"geometry": {}, "inertia": {}, "surfaces": {}, "lubricant": {}}
+    for key, value in changes.items():
+        for name in groups:
+            if key in getattr(params, name).__dataclass_fields__:
+                groups[name][key] = value
+                break
+        else:
+            raise InputError("skirt", key, "a field of geometry, inertia, surfaces or lubricant")
+    return SkirtParams(**{k: replace(getattr(params, k), **v) for k, v in groups.items()})
