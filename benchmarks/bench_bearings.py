@@ -15,32 +15,19 @@ import math
 import statistics
 import time
 
-import numpy as np
-
 from solver.bearings import BearingNumerics, solve_bearing_orbits
-from solver.case import crank_angles
+from solver.case import crank_train_state
 from solver.components import CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
+from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.pressure import cylinder_pressure
 
 TARGETS_S = {"fd": 1.0, "mobility": 0.05}
 
 
 def paper_state(rpm: float = 2000.0, offset: float = 0.0) -> CrankTrainState:
     """The crank-train state ``run_case`` hands the components."""
-    engine = PAPER_L4
-    geom = crank_geometry(engine.crank_train, offset)
-    deg = crank_angles(1.0, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    w = rpm * math.pi / 30.0
-    kin = kinematics(geom, theta, w)
-    p = cylinder_pressure(load_preset("full", rpm), geom, theta).p
-    cc = engine.crank_train.crankcase_pressure
-    forces = cylinder_forces(geom, kin, engine.masses, p, cc)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, w, forces)
-    return CrankTrainState(deg, geom, kin, p, cc, forces, mains, engine)
+    op = OperatingPoint(rpm * math.pi / 30.0, load_preset("full", rpm))
+    return crank_train_state(Case(PAPER_L4, op, offset, Options(components=())))[0]
 
 
 def main(repeats: int = 5) -> None:

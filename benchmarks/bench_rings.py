@@ -22,13 +22,10 @@ import time
 import numpy as np
 
 from solver.blowby import solve_labyrinth
-from solver.case import crank_angles
+from solver.case import crank_train_state
 from solver.components import CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
 from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.pressure import cylinder_pressure
 from solver.rings import PAPER_L4_RINGS, ring_film, solve_ring_pack, solve_rings, warm
 
 
@@ -40,17 +37,7 @@ def state(step_deg: float = 1.0) -> CrankTrainState:
         0.0,
         Options(crank_step_deg=step_deg),
     )
-    train = case.engine.crank_train
-    geom = crank_geometry(train, case.crank_offset)
-    deg = crank_angles(step_deg, case.engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, case.operating_point.speed)
-    p = cylinder_pressure(case.operating_point.pressure, geom, theta).p
-    forces = cylinder_forces(geom, kin, case.engine.masses, p, train.crankcase_pressure)
-    mains = main_bearing_loads(
-        geom, case.engine.masses, case.engine.crankshaft, theta, case.operating_point.speed, forces
-    )
-    return CrankTrainState(deg, geom, kin, p, train.crankcase_pressure, forces, mains, PAPER_L4)
+    return crank_train_state(case)[0]
 
 
 def median_ms(fn, repeats: int) -> float:

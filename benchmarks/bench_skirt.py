@@ -18,31 +18,19 @@ import argparse
 import math
 import time
 
-import numpy as np
-
-from solver.case import crank_angles
+from solver.case import crank_train_state
 from solver.components import CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
 from solver.lubrication.kernels import warm as warm_kernels
+from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.pressure import cylinder_pressure
 from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, solve_skirt, with_changes
 
 
 def crank_state(rpm: float, load: str, offset_mm: float, step_deg: float) -> CrankTrainState:
     """The crank-train state as ``solver.case.run_case`` builds it."""
-    engine = PAPER_L4
-    speed = rpm * math.pi / 30.0
-    train = engine.crank_train
-    geom = crank_geometry(train, offset_mm * 1e-3)
-    deg = crank_angles(step_deg, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, speed)
-    trace = cylinder_pressure(load_preset(load, rpm), geom, theta)
-    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, speed, forces)
-    return CrankTrainState(deg, geom, kin, trace.p, train.crankcase_pressure, forces, mains, engine)
+    op = OperatingPoint(rpm * math.pi / 30.0, load_preset(load, rpm))
+    case = Case(PAPER_L4, op, offset_mm * 1e-3, Options(crank_step_deg=step_deg, components=()))
+    return crank_train_state(case)[0]
 
 
 def main() -> None:

@@ -21,7 +21,7 @@ from solver.components import ComponentResult, CrankTrainState
 from solver.dynamics import cylinder_forces, main_bearing_loads
 from solver.kinematics import crank_geometry, cylinder_volume, kinematics
 from solver.params import Case, InputError
-from solver.pressure import cylinder_pressure
+from solver.pressure import PressureTrace, cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import rings_component
 from solver.skirt import skirt_component
@@ -61,10 +61,8 @@ def crank_angles(step_deg: float, n_cylinders: int = 4) -> np.ndarray:
     return step_deg * np.arange(per_interval * n_cylinders)
 
 
-def run_case(case: Case, progress: Progress | None = None) -> Result:
-    """Solve one case: one engine at one operating point and one crank offset."""
-    t0 = time.perf_counter()
-    report = progress or (lambda fraction: None)
+def crank_train_state(case: Case) -> tuple[CrankTrainState, PressureTrace]:
+    """The crank train of a case, without skirt friction: what every component gets."""
     engine, op = case.engine, case.operating_point
     if not (math.isfinite(op.speed) and op.speed > 0.0):
         raise InputError("operating_point.speed_rpm", op.speed_rpm, "> 0")
@@ -74,11 +72,8 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
     theta = np.radians(deg)
     kin = kinematics(geom, theta, op.speed)
     trace = cylinder_pressure(op.pressure, geom, theta)
-
     forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
-
     mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
-    report(0.1)
     state = CrankTrainState(
         crank_deg=deg,
         geom=geom,
@@ -89,6 +84,19 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
         mains=mains,
         engine=engine,
     )
+    return state, trace
+
+
+def run_case(case: Case, progress: Progress | None = None) -> Result:
+    """Solve one case: one engine at one operating point and one crank offset."""
+    t0 = time.perf_counter()
+    report = progress or (lambda fraction: None)
+    engine, op = case.engine, case.operating_point
+    train = engine.crank_train
+    state, trace = crank_train_state(case)
+    geom, kin, deg = state.geom, state.kin, state.crank_deg
+    forces, mains, theta = state.forces, state.mains, kin.theta
+    report(0.1)
     asked = tuple(dict.fromkeys(case.options.components))
     solved = tuple(c for c in COMPONENT_SOLVERS if c in asked)  # the skirt first
     unavailable = tuple(c for c in asked if c not in COMPONENT_SOLVERS)

@@ -37,14 +37,11 @@ from solver.bearings import (
     solve_bearings,
     solve_orbit,
 )
-from solver.case import crank_angles
+from solver.case import crank_train_state as run_crank_train
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
 from solver.lubrication import journal as jb
 from solver.params import InputError, Options
 from solver.presets import PAPER_L4
-from solver.pressure import cylinder_pressure
 from solver.result import SERIES
 from tests.solver.conftest import full_load_case
 
@@ -56,16 +53,7 @@ MAIN = PAPER_L4_BEARINGS.mains[0]
 
 def crank_train_state(case) -> CrankTrainState:
     """The state ``solver.case.run_case`` hands its components."""
-    engine, op = case.engine, case.operating_point
-    geom = crank_geometry(engine.crank_train, case.crank_offset)
-    deg = crank_angles(case.options.crank_step_deg, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, op.speed)
-    p = cylinder_pressure(op.pressure, geom, theta).p
-    cc = engine.crank_train.crankcase_pressure
-    forces = cylinder_forces(geom, kin, engine.masses, p, cc)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
-    return CrankTrainState(deg, geom, kin, p, cc, forces, mains, engine)
+    return run_crank_train(case)[0]
 
 
 @pytest.fixture(scope="module")

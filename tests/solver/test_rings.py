@@ -16,13 +16,10 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
-from solver.case import crank_angles
+from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
 from solver.params import Case, InputError
 from solver.presets import PAPER_L4
-from solver.pressure import cylinder_pressure
 from solver.result import SERIES
 from solver.rings import (
     KGF,
@@ -45,16 +42,7 @@ BORE = PAPER_L4.crank_train.bore
 
 def state_of(case: Case) -> CrankTrainState:
     """The crank-train state exactly as ``solver.case.run_case`` builds it."""
-    engine, op = case.engine, case.operating_point
-    train = engine.crank_train
-    geom = crank_geometry(train, case.crank_offset)
-    deg = crank_angles(case.options.crank_step_deg, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, op.speed)
-    trace = cylinder_pressure(op.pressure, geom, theta)
-    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
-    return CrankTrainState(deg, geom, kin, trace.p, train.crankcase_pressure, forces, mains, engine)
+    return crank_train_state(case)[0]
 
 
 @pytest.fixture(scope="module")

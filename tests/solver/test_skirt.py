@@ -25,15 +25,12 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from solver.case import crank_angles
+from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, kinematics
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
-from solver.params import InputError
+from solver.params import Case, InputError, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.pressure import cylinder_pressure
 from solver.result import SERIES
 from solver.skirt import (
     PAPER_L4_SKIRT,
@@ -74,18 +71,9 @@ def crank_state(
     rpm: float = 2000.0, load: str = "full", offset_mm: float = 0.0, step_deg: float = 1.0
 ) -> CrankTrainState:
     """The crank-train state ``run_case`` hands the components (built the same way)."""
-    engine = PAPER_L4
-    speed = rpm * math.pi / 30.0
-    train = engine.crank_train
-    geom = crank_geometry(train, offset_mm * 1e-3)
-    deg = crank_angles(step_deg, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, speed)
-    trace = cylinder_pressure(load_preset(load, rpm), geom, theta)
-    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, speed, forces)
-    return CrankTrainState(deg, geom, kin, trace.p, train.crankcase_pressure, forces, mains,
-                           engine)  # fmt: skip
+    op = OperatingPoint(rpm * math.pi / 30.0, load_preset(load, rpm))
+    case = Case(PAPER_L4, op, offset_mm * 1e-3, Options(crank_step_deg=step_deg, components=()))
+    return crank_train_state(case)[0]
 
 
 @functools.lru_cache(maxsize=64)
