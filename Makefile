@@ -6,7 +6,7 @@ HOST   ?= 127.0.0.1
 PORT   ?= 8000
 STAMP   = $(VENV)/.installed
 
-.PHONY: install run test lint bench clean
+.PHONY: install warm run test lint bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -18,10 +18,15 @@ $(STAMP): pyproject.toml | $(BIN)/python
 
 install: $(STAMP)
 
-run: $(STAMP)
+# compile the numba kernels into their cache and tabulate the bearing maps once, so
+# that every spawned worker loads them in a fraction of a second
+warm: $(STAMP)
+	$(BIN)/python -c "import solver; print(f'solver warmed in {solver.warm():.1f} s')"
+
+run: warm
 	$(BIN)/desaxe serve --host $(HOST) --port $(PORT)
 
-test: $(STAMP)
+test: warm
 	$(BIN)/python -m pytest
 
 lint: $(STAMP)
