@@ -13,13 +13,14 @@ FROM python:3.11-slim AS runtime
 ENV PATH=/opt/venv/bin:$PATH \
     PYTHONUNBUFFERED=1 \
     NUMBA_CACHE_DIR=/opt/numba-cache \
+    DESAXE_CACHE_DIR=/opt/desaxe-cache \
     DATABASE_URL=sqlite:////data/desaxe.db
 RUN useradd --create-home --uid 10001 desaxe \
-    && mkdir -p /data /opt/numba-cache \
-    && chown desaxe:desaxe /data /opt/numba-cache
+    && mkdir -p /data /opt/numba-cache /opt/desaxe-cache \
+    && chown desaxe:desaxe /data /opt/numba-cache /opt/desaxe-cache
 COPY --from=build /opt/venv /opt/venv
 USER 10001:10001
-# compile (or load) every numba kernel once, into the image's cache
+# compile every numba kernel and tabulate the bearing maps once, into the image
 RUN python -c "import solver; solver.warm()"
 WORKDIR /data
 VOLUME ["/data"]
