@@ -82,3 +82,24 @@ def test_the_built_components_are_the_registered_solvers():
     from solver.params import BUILT_COMPONENTS
 
     assert tuple(COMPONENT_SOLVERS) == BUILT_COMPONENTS
+
+
+@pytest.mark.slow
+def test_the_skirt_friction_joins_the_axial_balance_of_the_side_force():
+    """MODEL §4: F_side = (F_gas - m_rec Ydd + F_f) tan(beta) once the skirt is solved."""
+    from dataclasses import replace
+
+    from solver.kinematics import crank_geometry, kinematics
+
+    case = full_load_case(12.0, step_deg=5.0)
+    with_skirt = run_case(replace(case, options=Options(crank_step_deg=5.0, components=("skirt",))))
+    alone = run_case(case)
+    s = with_skirt.series
+    geom = crank_geometry(case.engine.crank_train, case.crank_offset)
+    kin = kinematics(geom, np.radians(with_skirt.crank_deg), case.operating_point.speed)
+    axial = s["gas_force"] - case.engine.masses.reciprocating * kin.Ydd + s["skirt_friction"]
+    np.testing.assert_allclose(s["side_force"], axial * np.tan(kin.beta), rtol=1e-12, atol=1e-9)
+    # the friction is real and it moves the side force and the bearing loads
+    assert np.max(np.abs(s["skirt_friction"])) > 1.0
+    assert not np.allclose(s["side_force"], alone.series["side_force"])
+    assert not np.allclose(s["main1_load"], alone.series["main1_load"])
