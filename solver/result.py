@@ -192,9 +192,15 @@ class Result:
             "components_unavailable": list(self.components_unavailable),
             "convergence": dict(self.convergence),
         }
+        conv = summary["convergence"]
+        # the crank train is one exact pass; the iterated components set the figures
+        conv["cycles"] = 1
+        conv["residual"] = 0.0
         for name, cr in self.component_results.items():
             _deep_merge(summary, dict(cr.extras))
-            summary["convergence"][name] = dict(cr.convergence)
+            conv[name] = dict(cr.convergence)
+            conv["cycles"] = max(conv["cycles"], int(cr.convergence.get("cycles", 1)))
+            conv["residual"] = max(conv["residual"], float(cr.convergence.get("residual", 0.0)))
         return summary
 
 

@@ -50,6 +50,10 @@ def test_the_summary_reports_the_geometry_used():
     assert 0.0 < g["tdc_deg"] < 10.0
     assert g["bdc_deg"] > 180.0
     assert s["side_force"]["mean_abs_N"] > 0.0
+    # API.md: convergence carries cycles, residual and wall time
+    assert s["convergence"]["cycles"] == 1
+    assert s["convergence"]["residual"] == 0.0
+    assert s["convergence"]["wall_s"] > 0.0
 
 
 def test_unbuilt_components_are_absent_not_zero():
@@ -103,3 +107,13 @@ def test_the_skirt_friction_joins_the_axial_balance_of_the_side_force():
     assert np.max(np.abs(s["skirt_friction"])) > 1.0
     assert not np.allclose(s["side_force"], alone.series["side_force"])
     assert not np.allclose(s["main1_load"], alone.series["main1_load"])
+
+
+def test_the_convergence_summary_takes_the_worst_component():
+    from dataclasses import replace
+
+    case = full_load_case(0.0, step_deg=2.0)
+    s = run_case(replace(case, options=Options(crank_step_deg=2.0, components=("rings",))))
+    conv = s.export_summary()["convergence"]
+    assert conv["cycles"] == int(conv["rings"]["cycles"]) >= 1
+    assert conv["residual"] == conv["rings"]["residual"]
