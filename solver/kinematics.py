@@ -100,13 +100,7 @@ def crank_geometry(train: CrankTrain, crank_offset: float) -> CrankGeometry:
             f"> crank radius {rc0:.6g} m",
             "the con-rod must be longer than the crank",
         )
-    e = crank_offset - train.pin_offset
-    if train.keep_displacement:
-        s = math.sqrt((l0 + rc0) ** 2 + e**2)
-        d = math.sqrt((l0 - rc0) ** 2 + e**2)
-        rod_length, crank_radius = 0.5 * (s + d), 0.5 * (s - d)
-    else:
-        rod_length, crank_radius = l0, rc0
+    rod_length, crank_radius = _adjusted_rod_and_crank(train, crank_offset)
     geom = CrankGeometry(
         rod_length=rod_length,
         crank_radius=crank_radius,
@@ -132,7 +126,7 @@ def max_crank_offset(train: CrankTrain) -> float:
         return math.inf
 
     def margin(co: float) -> float:
-        rc = _crank_radius_at(train, co)
+        rc = _adjusted_rod_and_crank(train, co)[1]
         reach = rc + train.big_end_clearance_radius
         return (0.5 * train.bore - co) ** 2 + train.liner_bottom_height**2 - reach**2
 
@@ -145,12 +139,15 @@ def max_crank_offset(train: CrankTrain) -> float:
     return lo
 
 
-def _crank_radius_at(train: CrankTrain, crank_offset: float) -> float:
-    if not train.keep_displacement:
-        return train.crank_radius
-    e = crank_offset - train.pin_offset
+def _adjusted_rod_and_crank(train: CrankTrain, crank_offset: float) -> tuple[float, float]:
+    """``(l, rc)`` at a crank offset: kept TDC and BDC pin heights, or as given."""
     l0, rc0 = train.rod_length, train.crank_radius
-    return 0.5 * (math.sqrt((l0 + rc0) ** 2 + e**2) - math.sqrt((l0 - rc0) ** 2 + e**2))
+    if not train.keep_displacement:
+        return l0, rc0
+    e = crank_offset - train.pin_offset
+    s = math.sqrt((l0 + rc0) ** 2 + e**2)
+    d = math.sqrt((l0 - rc0) ** 2 + e**2)
+    return 0.5 * (s + d), 0.5 * (s - d)
 
 
 def check_feasible(geom: CrankGeometry, train: CrankTrain) -> None:

@@ -664,8 +664,7 @@ class _Land:
             slope[near] = np.asarray(rough.expected_gap_slope(H[near]))
         phx = np.asarray(rough.phi_x(Hf, self.gamma))
         phz = phx if self.gamma == 1.0 else np.asarray(rough.phi_z(Hf, self.gamma))
-        with np.errstate(over="ignore"):  # the fit's unused branch overflows at large H
-            phs = np.asarray(rough.phi_s(Hf, self.gamma, self.sig_liner, self.sig_skirt))
+        phs = np.asarray(rough.phi_s(Hf, self.gamma, self.sig_liner, self.sig_skirt))
         fill = self.fill(ht)
         dhdt = v[0] * self.dh[0] + v[1] * self.dh[1]
         hx = 0.5 * (hf[1:] + hf[:-1])
