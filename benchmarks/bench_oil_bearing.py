@@ -283,10 +283,11 @@ print(statistics.median(times))
 
 
 def full_case(repeats: int, before: str | None) -> None:
-    """One full case (every component, FD bearings, 1 deg, 2000 rpm full load, 12 mm):
-    today's fixed viscosities against every contact on 5W-30 with every effect, the
-    median of ``repeats`` each, alternated; with ``before`` also the fixed-viscosity
-    case on another source tree (the code before the oil), in a subprocess."""
+    """One full case (every component, 1 deg, 2000 rpm full load, 12 mm), FD and
+    mobility bearings: today's fixed viscosities against every contact on 5W-30 with
+    every effect, the median of ``repeats`` each, alternated, wall and CPU time (the
+    steadier on a shared machine); with ``before`` also the fixed-viscosity FD case on
+    another source tree (the code before the oil), in a subprocess."""
     import subprocess
 
     from solver import run_case
@@ -296,26 +297,33 @@ def full_case(repeats: int, before: str | None) -> None:
 
     op = OperatingPoint(2000 * math.pi / 30, load_preset("full", 2000.0),
                         temperatures=lube.DEFAULT_TEMPERATURES)  # fmt: skip
-    fixed = Case(PAPER_L4, op, 0.012, Options())
-    oil = Case(oil_engine(PAPER_L4, OIL), op, 0.012, Options())
-    run_case(fixed)
-    run_case(oil)
-    t_fixed, t_oil = [], []
-    for _ in range(repeats):
-        for case, out in ((fixed, t_fixed), (oil, t_oil)):
-            t0 = time.perf_counter()
-            run_case(case)
-            out.append(time.perf_counter() - t0)
-    a, b = statistics.median(t_fixed), statistics.median(t_oil)
-    print(f"\nFull case, every component, FD bearings: fixed viscosities {a:.2f} s, on {OIL.name} "
-          f"(every effect) {b:.2f} s: {b / a - 1:+.0%} (median of {repeats})")  # fmt: skip
-    if before:
+    b_fd = None
+    for method in ("fd", "mobility"):
+        fixed = Case(PAPER_L4, op, 0.012, Options(bearing_method=method))
+        oil = Case(oil_engine(PAPER_L4, OIL), op, 0.012, Options(bearing_method=method))
+        run_case(fixed)
+        run_case(oil)
+        wall: dict[str, list[float]] = {"fixed": [], "oil": []}
+        cpu: dict[str, list[float]] = {"fixed": [], "oil": []}
+        for _ in range(repeats):
+            for key, case in (("fixed", fixed), ("oil", oil)):
+                t0, c0 = time.perf_counter(), time.process_time()
+                run_case(case)
+                wall[key].append(time.perf_counter() - t0)
+                cpu[key].append(time.process_time() - c0)
+        a, b = statistics.median(wall["fixed"]), statistics.median(wall["oil"])
+        ca, cb = statistics.median(cpu["fixed"]), statistics.median(cpu["oil"])
+        b_fd = b if method == "fd" else b_fd
+        print(f"\nFull case, every component, {method} bearings: fixed viscosities {a:.2f} s, "
+              f"on {OIL.name} (every effect) {b:.2f} s: {b / a - 1:+.0%}; CPU {ca:.2f} s "
+              f"against {cb:.2f} s: {cb / ca - 1:+.0%} (median of {repeats})")  # fmt: skip
+    if before and b_fd is not None:
         env = dict(os.environ, PYTHONPATH=before)
         out = subprocess.run([sys.executable, "-c", _CASE_TIMER, str(repeats)], env=env,
                              capture_output=True, text=True, check=True, cwd=before)  # fmt: skip
         t_before = float(out.stdout.strip().splitlines()[-1])
-        print(f"  the fixed-viscosity case on {before} (before): {t_before:.2f} s; the oil case "
-              f"against it {b / t_before - 1:+.0%}")  # fmt: skip
+        print(f"  the fixed-viscosity FD case on {before} (before): {t_before:.2f} s; the oil "
+              f"case against it {b_fd / t_before - 1:+.0%}")  # fmt: skip
 
 
 def main() -> None:

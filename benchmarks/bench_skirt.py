@@ -2,7 +2,8 @@
 
 Run ``.venv/bin/python benchmarks/bench_skirt.py`` (``--rpm``, ``--load``,
 ``--offset-mm``, ``--step-deg``, ``--grid NX NZ``, ``--starved-um`` for a
-starved liner).
+starved liner, ``--oil GRADE`` to solve on a fixed viscosity and then on the
+engine's oil at the default temperatures, in one run).
 Target: one cycle under 1 s on the 2-core machine.
 
 Prints the solve (a warm-up pass, then every cycle until the trace repeats), the
@@ -22,10 +23,11 @@ import time
 
 from solver.case import crank_train_state
 from solver.components import CrankTrainState
+from solver.lubrication import oil as lube
 from solver.lubrication.kernels import warm as warm_kernels
 from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, solve_skirt, with_changes
+from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, skirt_viscosity, solve_skirt, with_changes
 from solver.skirt import warm as warm_skirt
 
 
@@ -44,6 +46,7 @@ def main() -> None:
     ap.add_argument("--step-deg", type=float, default=1.0)
     ap.add_argument("--starved-um", type=float, default=None)
     ap.add_argument("--grid", type=int, nargs=2, default=(24, 40), metavar=("NX", "NZ"))
+    ap.add_argument("--oil", default=None, help="an SAE grade: the fixed viscosity, then this oil")
     args = ap.parse_args()
     params = PAPER_L4_SKIRT
     if args.starved_um is not None:
@@ -52,14 +55,45 @@ def main() -> None:
     warm_skirt()
     state = crank_state(args.rpm, args.load, args.offset_mm, args.step_deg)
     num = SkirtNumerics(*args.grid)
+    supply = "flooded" if args.starved_um is None else f"starved {args.starved_um:g} um"
+    fixed = run(
+        state,
+        params,
+        num,
+        None,
+        f"{supply}, fixed {params.lubricant.viscosity * 1e3:g} mPa s",
+        args,
+    )
+    if args.oil is not None:
+        vis, t = skirt_viscosity(state, params, lube.grade(args.oil), lube.DEFAULT_TEMPERATURES)
+        # one more warm-up: the thinning branch of the kernels
+        solve_skirt(
+            state,
+            params,
+            SkirtNumerics(*args.grid, warmup_step_deg=num.warmup_step_deg),
+            viscosity=vis,
+        )
+        label = (
+            f"{supply}, {args.oil} at the liner {t.min() - lube.CELSIUS:.0f}-"
+            f"{t.max() - lube.CELSIUS:.0f} C, Cross"
+        )
+        oil = run(state, params, num, vis, label, args)
+        print(
+            f"the oil against the fixed viscosity: wall {oil[0] / fixed[0]:.2f}x, CPU "
+            f"{oil[1] / fixed[1]:.2f}x, CPU per Newton iteration "
+            f"{oil[2] / fixed[2]:.2f}x"
+        )
+
+
+def run(state, params, num, vis, supply, args) -> tuple[float, float, float]:
+    """Solve, print the figures; return (wall, CPU, CPU per Newton iteration)."""
     t0, c0 = time.perf_counter(), time.process_time()
-    r = solve_skirt(state, params, num)
+    r = solve_skirt(state, params, num, viscosity=vis)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     c = r.convergence
     cycles = int(c["cycles"])
     steps = int(c["steps"])  # the warm-up's steps included
     warmup = int(c["warmup_cycles"])
-    supply = "flooded" if args.starved_um is None else f"starved {args.starved_um:g} um"
     print(
         f"skirt, {args.rpm:g} rpm {args.load} load, offset {args.offset_mm:g} mm, {supply}, "
         f"{num.n_circumferential} x {num.n_axial} per land, {args.step_deg:g} deg"
@@ -88,6 +122,8 @@ def main() -> None:
         f"  CPU time {cpu:.2f} s ({cpu / cycles:.2f} s per cycle, {cpu * ms:.2f} ms per step; "
         f"wall over CPU {wall / cpu:.2f}); {steps} crank steps in all"
     )
+
+    return wall, cpu, cpu / (c["newton_mean"] * steps)
 
 
 if __name__ == "__main__":

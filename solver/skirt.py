@@ -635,6 +635,7 @@ class _Eval:
         "couette",
         "dhdt",
         "dp",
+        "eta_z",
         "fill",
         "flows",
         "forces",
@@ -820,8 +821,8 @@ class _Land:
         # one block per shape: node fields, x-face fields, z-face fields, PSOR fields
         out.h, out.H, out.ht, out.slope, out.fill, out.dhdt, out.pc = np.empty((7, nx, nz))
         out.hx, out.cond_x = np.empty((2, nx - 1, nz))
-        zf = np.empty((6, nx, nz - 1))
-        out.hz, out.cond_z, out.content, out.couette, out.poiseuille, out.dp = zf
+        zf = np.empty((7, nx, nz - 1))
+        out.hz, out.cond_z, out.content, out.eta_z, out.couette, out.poiseuille, out.dp = zf
         st = np.empty((7, nx, nz))
         p_start = self._warm(state) if warm else np.zeros((nx, nz))
         sig = self.sigma
@@ -831,7 +832,7 @@ class _Land:
             *self.shares_s, self.rows_x, self.rows_z, self.table, self.kpc, H_FLOOR,
             _H_CONTACT, self.dx, self.dz, self.wx, self.wz, p_start,
             out.h, out.H, out.ht, out.slope, out.fill, out.dhdt, out.pc, out.hx, out.hz,
-            out.cond_x, out.cond_z, out.content, st,
+            out.cond_x, out.cond_z, out.content, out.eta_z, st,
         )  # fmt: skip
         t1 = time.perf_counter()
         if self.mc:
@@ -849,7 +850,7 @@ class _Land:
             out.p = st[6]
         t2 = time.perf_counter()
         f = kern.skirt_forces(
-            out.p, out.h, out.H, out.hz, out.fill, out.pc, piston_speed, sig, self.vis,
+            out.p, out.h, out.H, out.hz, out.fill, out.pc, piston_speed, sig, out.eta_z,
             self.oil < 0.0 and not self.mc, *self.shares_fs, self.rows_z, _H_FS, self.mu,
             self.side,
             self.cos, self.arm, self.farm, self.dz, self.wx, self.wz,

@@ -803,8 +803,12 @@ def warm() -> None:
 @njit(cache=True, nogil=True, error_model="numpy")
 def oil_cross(eta0, eta_inf, rate, rate_c, m):
     """``eta_inf + (eta0 - eta_inf) / (1 + (|rate|/rate_c)^m)`` [Pa s] (Cross 1965):
-    the film's viscosity at the local shear rate ``|U|/h`` [1/s]."""
-    return eta_inf + (eta0 - eta_inf) / (1.0 + (abs(rate) / rate_c) ** m)
+    the film's viscosity at the local shear rate ``|U|/h`` [1/s]. The power as
+    ``exp(m ln x)``: half the time of ``x ** m`` here, and the films call it per face."""
+    x = abs(rate) / rate_c
+    if x == 0.0:
+        return eta0
+    return eta_inf + (eta0 - eta_inf) / (1.0 + math.exp(m * math.log(x)))
 
 
 # --- ring pack ---
@@ -2374,7 +2378,7 @@ def skirt_factors_ref(H, rows_x, rows_z, share1, share2, table, out):
 def skirt_film(
     h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, kpc,
     h_floor, h_contact, dx, dz, wx, wz, p_start,
-    h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, st,
+    h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, eta_z, st,
 ):  # fmt: skip
     """The film of one land at eccentricities ``e``, rates ``v`` and the liner's speed
     ``speed`` (docs/model.md §Skirt gap, the assembly of ``solver.skirt``), in place.
@@ -2385,7 +2389,8 @@ def skirt_film(
     flooded); ``dhdt = v_t dh0 + v_b dh1``. Flow factors at ``max(H, h_floor)``.
     Faces: ``cond = phi h^3/(12 eta)`` and the content ``fill (h_T + sigma phi_s)``
     on the floored gap, ``eta`` the oil ``vis = (eta0, eta_inf, rate_c, m, thin)`` at
-    the face's Couette rate ``|speed|/h`` (:func:`oil_cross`; ``thin = 0``: ``eta0``).
+    the face's Couette rate ``|speed|/h`` (:func:`oil_cross`; ``thin = 0``: ``eta0``),
+    kept on the z-faces as ``eta_z`` for :func:`skirt_forces`.
     ``st`` (7, nx, nz): the couplings ``a_x-, a_x+, a_z-, a_z+``, ``1/aP``, the right
     side and the start ``p_start`` of :func:`skirt_psor`, every edge node prescribed
     at 0 (couplings 0, ``1/aP = 1``).
@@ -2440,8 +2445,11 @@ def skirt_film(
         for j in range(nz - 1):
             a = 0.5 * (hf[i, j + 1] + hf[i, j])
             hz[i, j] = a
+            eta = eta0
             if thin:
-                c12 = 12.0 * oil_cross(eta0, einf, u / a, rc, m)
+                eta = oil_cross(eta0, einf, u / a, rc, m)
+                c12 = 12.0 * eta
+            eta_z[i, j] = eta
             cond_z[i, j] = 0.5 * (phz[i, j + 1] + phz[i, j]) * (a * a * a) / c12
             content[i, j] = 0.5 * (cc[i, j + 1] + cc[i, j])
     st[:] = 0.0
@@ -2479,7 +2487,7 @@ def _face_eta_ref(vis, speed, gap):
 def skirt_film_ref(
     h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, kpc,
     h_floor, h_contact, dx, dz, wx, wz, p_start,
-    h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, st,
+    h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, eta_z, st,
 ):  # fmt: skip
     """Reference of :func:`skirt_film`: the numpy assembly of ``solver.skirt`` with
     the factors of :func:`skirt_factors_ref`, the stencil of
@@ -2505,7 +2513,8 @@ def skirt_film_ref(
     hx[:] = 0.5 * (hf[1:] + hf[:-1])
     hz[:] = 0.5 * (hf[:, 1:] + hf[:, :-1])
     cond_x[:] = 0.5 * (phx[1:] + phx[:-1]) * hx**3 / (12.0 * _face_eta_ref(vis, speed, hx))
-    cond_z[:] = 0.5 * (phz[:, 1:] + phz[:, :-1]) * hz**3 / (12.0 * _face_eta_ref(vis, speed, hz))
+    eta_z[:] = _face_eta_ref(vis, speed, hz)
+    cond_z[:] = 0.5 * (phz[:, 1:] + phz[:, :-1]) * hz**3 / (12.0 * eta_z)
     c = fill * (ht + sig * phs)
     content[:] = 0.5 * (c[:, 1:] + c[:, :-1])
     x = np.concatenate([[0.0], np.cumsum(dx)])
@@ -2811,14 +2820,14 @@ def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_o
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_forces(
-    p, h, H, hz, fill, pc, piston_speed, sig, vis, flooded, share1, share2, rows_z,
+    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z,
     h_fs, mu, side, cos, arm, farm, dz, wx, wz, couette, poiseuille, dp,
 ):  # fmt: skip
     """Film integrals of one land at the pressure ``p``: the shear on the skirt per
     z-face (docs/model.md §Average Reynolds equation)
     ``couette = -eta dY/dt/h (phi_f + phi_fs) dz wx`` (times the face fill when
-    starved; ``phi_fs`` only below ``h_fs``, shares of the skirt first; ``eta`` the
-    oil ``vis`` at the face's ``|dY/dt|/h``, as in :func:`skirt_film`) and
+    starved; ``phi_fs`` only below ``h_fs``, shares of the skirt first; ``eta_z`` the
+    oil at each face's ``|dY/dt|/h``, as :func:`skirt_film` left it) and
     ``poiseuille = -phi_fp h/2 wx`` times ``dp``, on the floored face gap ``hz``;
     boundary friction ``-mu sign(dY/dt) P_c dA``. Returns (hydro force, hydro
     moment, contact force, contact moment, friction, friction moment, hydro
@@ -2831,9 +2840,6 @@ def skirt_forces(
         sgn = -1.0
     fh = mh = fc = mc = ffh = fmh = fb = fmb = 0.0
     hmin = np.inf
-    eta0, einf, rc, m, thin = vis[0], vis[1], vis[2], vis[3], vis[4] > 0.0
-    u = abs(piston_speed)
-    eta = eta0
     for i in range(nx):
         for j in range(nz):
             a = wx[i] * wz[j]
@@ -2854,9 +2860,7 @@ def skirt_forces(
             if r < h_fs:
                 a = _sk_shear_stress_fit(rows_z, max(r, 0.5))
                 fs = share1 * a - share2 * a
-            if thin:
-                eta = oil_cross(eta0, einf, u / hzz, rc, m)
-            cou = -eta * piston_speed / hzz * (_sk_phi_f(r) + fs) * dz[j] * wx[i]
+            cou = -eta_z[i, j] * piston_speed / hzz * (_sk_phi_f(r) + fs) * dz[j] * wx[i]
             if not flooded:
                 cou = cou * 0.5 * (fill[i, j + 1] + fill[i, j])
             poi = -_sk_pressure_shear_fit(rows_z, max(r, 0.5)) * 0.5 * hzz * wx[i]
@@ -2871,7 +2875,7 @@ def skirt_forces(
 
 
 def skirt_forces_ref(
-    p, h, H, hz, fill, pc, piston_speed, sig, vis, flooded, share1, share2, rows_z,
+    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z,
     h_fs, mu, side, cos, arm, farm, dz, wx, wz, couette, poiseuille, dp,
 ):  # fmt: skip
     """Reference of :func:`skirt_forces`: the numpy integrals of ``solver.skirt``."""
@@ -2880,8 +2884,7 @@ def skirt_forces_ref(
     skirt_factors_ref(Hz.ravel(), np.zeros((0, SKIRT_ROW)), rows_z, share1, share2, None, fac)
     phfs, phfp, phf = (a.reshape(Hz.shape) for a in fac[3:6])
     phfs = np.where(Hz < h_fs, phfs, 0.0)
-    eta = _face_eta_ref(vis, piston_speed, hz)
-    couette[:] = -eta * piston_speed / hz * (phf + phfs) * dz[None, :] * wx[:, None]
+    couette[:] = -eta_z * piston_speed / hz * (phf + phfs) * dz[None, :] * wx[:, None]
     if not flooded:
         couette[:] = couette * 0.5 * (fill[:, 1:] + fill[:, :-1])
     poiseuille[:] = -phfp * 0.5 * hz * wx[:, None]

@@ -65,7 +65,8 @@ def _film_args(land, e, v, speed, p_start):
     nx, nz = land.shape
     outs = [np.zeros((nx, nz)) for _ in range(7)]
     outs += [np.zeros((nx - 1, nz)), np.zeros((nx, nz - 1)), np.zeros((nx - 1, nz))]
-    outs += [np.zeros((nx, nz - 1)), np.zeros((nx, nz - 1)), np.zeros((7, nx, nz))]
+    outs += [np.zeros((nx, nz - 1)), np.zeros((nx, nz - 1)), np.zeros((nx, nz - 1))]
+    outs += [np.zeros((7, nx, nz))]
     ins = (
         land.h0, land.dh[0], land.dh[1], np.asarray(e, float), np.asarray(v, float), speed,
         land.sigma, land.vis, land.oil, *land.shares_s, land.rows_x, land.rows_z, land.table,
@@ -136,11 +137,11 @@ def test_forces_and_jacobian_equal_the_reference(e, v, speed, starved, gamma):
         land = _land(nx, nz, starved=starved, gamma=gamma)
         _, outs, st = _solved(land, e, v, speed)
         kern.skirt_psor(st[6], *st[:6], land.omega, 1e-12, 0.0, 50000, 5)
-        h, H, _, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, _ = outs
+        h, H, _, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, eta_z, _ = outs
         p = st[6]
         tail = [np.zeros((nx, nz - 1)) for _ in range(3)]
         args = (
-            p, h, H, hz, fill, pc, -speed, land.sigma, land.vis, land.oil < 0.0,
+            p, h, H, hz, fill, pc, -speed, land.sigma, eta_z, land.oil < 0.0,
             *land.shares_fs, land.rows_z, _H_FS, land.mu, land.side, land.cos, land.arm,
             land.farm, land.dz, land.wx, land.wz,
         )  # fmt: skip
@@ -203,6 +204,9 @@ def test_a_shear_thinning_film_equals_the_reference_and_thins_where_the_gap_is_s
 
 
 def test_a_shear_thinning_film_shears_less_and_equals_the_reference():
+    """The shear at the face viscosities the film kept (``eta_z``, the Cross law at each
+    z-face's ``|U|/h``) at one pressure field: kernel and reference agree, and every
+    face shears no more than on the Newtonian oil."""
     land = _land()
     e, v, speed = STATES[0][:3]
     _, outs, st = _solved(land, e, v, speed)
@@ -211,9 +215,13 @@ def test_a_shear_thinning_film_shears_less_and_equals_the_reference():
     nx, nz = land.shape
 
     def forces(vis, reference=False):
+        land.vis[:] = vis
+        ins, film = _film_args(land, e, v, speed, np.zeros(land.shape))
+        (kern.skirt_film_ref if reference else kern.skirt_film)(*ins, *film)
+        np.testing.assert_array_equal(film[8], hz)  # the same faces: only the oil changed
         tail = [np.zeros((nx, nz - 1)) for _ in range(3)]
         args = (
-            st[6], h, H, hz, fill, pc, -speed, land.sigma, np.asarray(vis, float),
+            st[6], h, H, hz, fill, pc, -speed, land.sigma, film[12],
             land.oil < 0.0, *land.shares_fs, land.rows_z, _H_FS, land.mu, land.side,
             land.cos, land.arm, land.farm, land.dz, land.wx, land.wz,
         )  # fmt: skip
