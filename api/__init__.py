@@ -4,6 +4,8 @@ and job store, the local process pool (or a Dask cluster) for the solves.
 Module map
 ----------
 settings       the one ``Settings`` class (environment variables), built in the app factory
+export         the API's names, units and paths of the solver's SI answers and errors: one
+               table each (series, summary and extras; error paths to request fields)
 schemas/       request and response models in engineering units (units, engine sections,
                operating point, case, the typed summary, responses, sweeps); conversion
                to the solver (``api.sweep_schemas`` is the sweeps' earlier import path)

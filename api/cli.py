@@ -132,6 +132,7 @@ def _check_out(path: str | None) -> str | None:
 
 
 def _solve(args: argparse.Namespace) -> int:
+    from api import export
     from api.schemas.case import CaseCreate
     from api.schemas.paths import describe_input_error
     from api.tables import to_csv
@@ -156,12 +157,12 @@ def _solve(args: argparse.Namespace) -> int:
         result = run_case(case.to_case(), progress)
     except InputError as exc:
         loc, msg, _ = describe_input_error(exc)
-        return _fail(f"{'.'.join(loc)}: {msg}")
+        return _fail(f"{'.'.join(str(p) for p in loc)}: {msg}")
     finally:
         bar.close()
-    summary: dict[str, Any] = {"id": case.case_id(), **result.export_summary()}
+    summary: dict[str, Any] = {"id": case.case_id(), **export.summary(result)}
     if args.out is not None:
-        series = result.export_series()
+        series = export.series(result)
         columns = list(series.values())
         lines = [dict(zip(series, row, strict=True)) for row in zip(*columns, strict=True)]
         _write_out(args.out, {**summary, "series": series}, to_csv(lines))

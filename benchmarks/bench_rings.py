@@ -87,7 +87,8 @@ def main() -> None:
     print(
         f"solve_rings (labyrinth, spin-up, {result.convergence['cycles']:.0f} film cycles): "
         f"{median_ms(lambda: solve_rings(st), args.repeats)}; mean power "
-        f"{result.power_loss:.1f} W, blow-by {result.extras['blowby_l_min']:.2f} l/min per cylinder"
+        f"{result.power_loss:.1f} W, blow-by "
+        f"{result.extras.blowby_volume_flow * 60e3:.2f} l/min per cylinder"
     )
 
 

@@ -22,6 +22,7 @@ import argparse
 import math
 import time
 
+from api import export
 from solver import run_case
 from solver.case import oil_engine
 from solver.lubrication import oil as lube
@@ -37,7 +38,7 @@ def solve(grade: str, t_oil: float, load: str, offset_mm: float, method: str) ->
     temps = lube.Temperatures.from_oil(t_oil + lube.CELSIUS)
     op = OperatingPoint(RPM * math.pi / 30.0, load_preset(load, RPM), temperatures=temps)
     r = run_case(Case(engine, op, offset_mm * 1e-3, Options(bearing_method=method)))
-    s = r.export_summary()
+    s = export.summary(r)
     oil = s["oil"]
     return {
         "power": s["power_loss_W"],

@@ -1,6 +1,7 @@
 """desaxe solver: engine friction with a crankshaft offset (Cho, Kim, Oh & Han 2003).
 
-A plain library: validated SI inputs in, results out; no web, no database.
+A plain library: validated SI inputs in, SI results out; no web, no database, and no
+API names or engineering units (those are ``api.export``'s).
 
 Module map
 ----------
@@ -12,12 +13,14 @@ pressure    cylinder pressure: measured trace (periodic spline) or single-zone W
 dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
 components  the contract between the crank train and the lubricated components; the
             cooperative time limit of a solve (``time_limit``, ``TimeLimitExceeded``)
-errors      the solver's errors, one hierarchy: InputError, ConvergenceError, ...
+errors      the solver's errors, one hierarchy: InputError (solver path, SI value and
+            limits), ConvergenceError, ...
 skirt       piston skirt: secondary motion in mixed lubrication, slap
 rings       ring pack: per-ring 1-D films, radial balance, friction (with blowby: the labyrinth)
 bearings    con-rod and main bearings: FD orbits (with mobility: Booker's method, its maps)
 lubrication Reynolds solvers, cavitation, flow factors, asperity contact, steady journal
-result      named series with units and their export, the summary
+extras      each component's figures beside its series, typed and SI
+result      the SI series (their names and SI units) and the figures of a case
 case        ``run_case``: the one entry point the workers call
 """
 

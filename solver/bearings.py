@@ -92,6 +92,7 @@ import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
+from solver.extras import BearingFigures, BearingOil, BearingsExtras, FixedViscosity
 from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
@@ -162,8 +163,10 @@ class Bearing:
             raise InputError(
                 "clearance",
                 self.clearance,
-                f"< 0.01 D = {0.01 * self.diameter}",
+                "< 0.01 D = {}",
                 "the thin-film Reynolds equation needs c << R",
+                bounds=(0.01 * self.diameter,),
+                unit="m",
             )
         if not 0.05 <= self.width / self.diameter <= 2.0:
             raise InputError("width", self.width, f"0.05 D .. 2 D (D = {self.diameter})")
@@ -1562,38 +1565,35 @@ def _oil_summary(
     params: EngineBearings,
     oil: lube.Oil | None,
     effects: OilEffects | None,
-) -> dict[str, dict[str, object]]:
-    """Each bearing's oil in the API's units: a fixed viscosity, or the heat balance and
-    the viscosities the film took (low-shear at the effective temperature, the Cross
-    law's at the least film, the Couette torque's effective figure)."""
+) -> dict[str, FixedViscosity | BearingOil]:
+    """Each bearing's oil (SI): a fixed viscosity, or the heat balance and the
+    viscosities the film took (low-shear at the effective temperature, the Cross law's
+    at the least film, the Couette torque's effective figure)."""
     named = params.named()
-    out: dict[str, dict[str, object]] = {}
-    c0 = lube.CELSIUS
+    out: dict[str, FixedViscosity | BearingOil] = {}
     for name, orb in orbits.items():
         b = named[name]
         if name not in heats or oil is None:
-            out[name] = {"source": "fixed", "viscosity_mPa_s": float(b.viscosity) * 1e3,
-                         "effective_viscosity_mPa_s": float(b.viscosity) * 1e3}  # fmt: skip
+            out[name] = FixedViscosity(float(b.viscosity))
             continue
         h = heats[name]
         fo = film_oil(oil, h.effective_temperature, effects)
         eta_film = fo.film_viscosity(np.abs(orb.relative_speed), b.radius, b.clearance,
                                      orb.eccentricity)  # fmt: skip
-        out[name] = {
-            "source": "oil",
-            "feed_temperature_C": h.feed_temperature - c0,
-            "effective_temperature_C": h.effective_temperature - c0,
-            "temperature_rise_K": h.temperature_rise,
-            "low_shear_viscosity_mPa_s": fo.eta0 * 1e3,
-            "film_viscosity_mPa_s": float(np.mean(eta_film)) * 1e3,
-            "effective_viscosity_mPa_s": float(np.mean(orb.couette_viscosity)) * 1e3,
-            "pressure_viscosity_1_GPa": fo.alpha * 1e9,
-            "side_flow_l_min": h.side_flow * 6e4,
-            "feed_flow_l_min": h.feed_flow * 6e4,
-            "mixing_coefficient": h.mixing,
-            "heat_balance_iterations": h.iterations,
-            "heat_balance_residual_K": h.residual,
-        }
+        out[name] = BearingOil(
+            feed_temperature=h.feed_temperature,
+            effective_temperature=h.effective_temperature,
+            temperature_rise=h.temperature_rise,
+            low_shear_viscosity=fo.eta0,
+            film_viscosity=float(np.mean(eta_film)),
+            effective_viscosity=float(np.mean(orb.couette_viscosity)),
+            pressure_viscosity=fo.alpha,
+            side_flow=h.side_flow,
+            feed_flow=h.feed_flow,
+            mixing_coefficient=h.mixing,
+            heat_balance_iterations=h.iterations,
+            heat_balance_residual=h.residual,
+        )
     return out
 
 
@@ -1611,15 +1611,15 @@ def solve_bearings(
     cycle-mean friction power of its con-rod bearing plus ``1/n`` of all the main
     bearings' (``n`` cylinders), ``friction_work`` that power times the cycle time
     [J], so that the summary's total and FMEP are per cylinder. Each bearing's own
-    figures are in ``extras["bearings"][name]`` (``min_film_um``,
-    ``mean_friction_torque_Nm``, ``mean_power_W``; the mains whole). The series
-    ``bearings_friction_torque`` and ``bearings_power`` are the crankshaft system's,
-    one con-rod bearing plus every main (the paper's Fig. 5);
-    ``extras["bearings_mean_friction_torque_Nm"]`` is the cycle mean of the first.
+    figures are in ``extras.bearings[name]`` (:class:`solver.extras.BearingFigures`:
+    ``least_film``, ``mean_friction_torque``, ``mean_power``; the mains whole). The
+    series ``bearings_friction_torque`` and ``bearings_power`` are the crankshaft
+    system's, one con-rod bearing plus every main (the paper's Fig. 5);
+    ``extras.mean_friction_torque`` is the cycle mean of the first.
     Each main's series: ``eccentricity``, ``attitude`` (block frame), ``min_film``,
     ``max_pressure``, ``friction_torque``. A bearing without its own viscosity takes
     ``oil`` at its heat balance's effective temperature from ``feed_temperature`` [K]
-    (:func:`solve_bearing_oil`); ``extras["oil"]["bearings"]`` says what each film's oil
+    (:func:`solve_bearing_oil`); ``extras.oil`` says what each film's oil
     was.
     """
     t0 = time.perf_counter()
@@ -1646,18 +1646,14 @@ def solve_bearings(
         power += orb.power
     series["bearings_friction_torque"] = torque
     series["bearings_power"] = power
-    extras: dict[str, object] = {
-        "bearings_mean_friction_torque_Nm": float(np.mean(torque)),
-        "bearings": {
-            name: {
-                "min_film_um": orb.least_film * 1e6,
-                "mean_friction_torque_Nm": orb.mean_friction_torque,
-                "mean_power_W": orb.mean_power,
-            }
+    extras = BearingsExtras(
+        mean_friction_torque=float(np.mean(torque)),
+        bearings={
+            name: BearingFigures(orb.least_film, orb.mean_friction_torque, orb.mean_power)
             for name, orb in orbits.items()
         },
-        "oil": {"bearings": _oil_summary(orbits, heats, params, oil, effects)},
-    }
+        oil=_oil_summary(orbits, heats, params, oil, effects),
+    )
     n_cylinders = state.engine.crankshaft.n_cylinders
     mains_power = sum(orb.mean_power for name, orb in orbits.items() if name != "conrod")
     mean_power = float(rod.mean_power + mains_power / n_cylinders)

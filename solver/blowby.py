@@ -50,7 +50,7 @@ Jacobian). The flow there is below 1.5 % of the choked flow."""
 
 STANDARD_DENSITY = 1.0e5 / (287.05 * 293.15)
 """Density of the blow-by gas at 1 bar and 20 °C, air-like [kg/m^3]: the reference
-of the volume flow ``blowby_l_min``."""
+of the volume flow ``RingsExtras.blowby_volume_flow``."""
 
 
 def _psi_ref(r: np.ndarray, kappa: float) -> np.ndarray:

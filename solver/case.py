@@ -19,6 +19,7 @@ import numpy as np
 from solver.bearings import bearings_component
 from solver.components import ComponentResult, CrankTrainState, check_time
 from solver.dynamics import cylinder_forces, main_bearing_loads
+from solver.extras import CaseOil
 from solver.kinematics import crank_geometry, cylinder_volume, kinematics
 from solver.lubrication import oil as lube
 from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError
@@ -68,7 +69,7 @@ def crank_train_state(case: Case) -> tuple[CrankTrainState, PressureTrace]:
     """The crank train of a case, without skirt friction: what every component gets."""
     engine, op = case.engine, case.operating_point
     if not (math.isfinite(op.speed) and op.speed > 0.0):
-        raise InputError("operating_point.speed_rpm", op.speed_rpm, "> 0")
+        raise InputError("operating_point.speed", op.speed, "> 0", unit="rad/s")
     train = engine.crank_train
     geom = crank_geometry(train, case.crank_offset)
     deg = crank_angles(case.options.crank_step_deg, engine.crankshaft.n_cylinders)
@@ -90,26 +91,16 @@ def crank_train_state(case: Case) -> tuple[CrankTrainState, PressureTrace]:
     return state, trace
 
 
-def oil_summary(case: Case) -> dict[str, object]:
-    """The summary's ``oil`` section of the case: the oil and its temperatures (each
-    contact adds what it used, ``extras["oil"]``; the skirt reads the oil at each
-    crank step, :func:`solver.skirt.skirt_viscosity`)."""
+def oil_summary(case: Case) -> CaseOil | None:
+    """The case's oil and its temperatures [K], ``None`` without an oil (each contact
+    adds what it used, its ``extras.oil``; the skirt reads the oil at each crank step,
+    :func:`solver.skirt.skirt_viscosity`)."""
     engine, op = case.engine, case.operating_point
-    c0 = lube.CELSIUS
-    summary: dict[str, object] = {}
     oil = engine.oil
     temps = op.temperatures or lube.DEFAULT_TEMPERATURES
-    if oil is not None:
-        summary.update(
-            {
-                "name": oil.name,
-                "law": oil.law,
-                "oil_temperature_C": temps.oil - c0,
-                "liner_temperature_top_C": temps.liner_top - c0,
-                "liner_temperature_bottom_C": temps.liner_bottom - c0,
-            }
-        )
-    return summary
+    if oil is None:
+        return None
+    return CaseOil(oil.name, oil.law, temps.oil, temps.liner_top, temps.liner_bottom)
 
 
 def run_case(case: Case, progress: Progress | None = None) -> Result:

@@ -31,6 +31,7 @@ from solver.dynamics import CylinderForces, MainBearingLoads
 # re-exported: the components raise them from here (solver.errors holds the hierarchy)
 from solver.errors import ConvergenceError as ConvergenceError
 from solver.errors import TimeLimitExceeded
+from solver.extras import Extras
 from solver.kinematics import CrankGeometry, Kinematics
 from solver.params import Engine
 
@@ -86,8 +87,9 @@ class ComponentResult:
     power_loss : cycle-mean friction power [W] (one cylinder for the skirt, the rings
         and the con-rod bearing; see :mod:`solver.result` for the bearings' sum)
     friction_work : friction work per cycle [J]; FMEP is this over the displacement
-    extras : component summary fields already in the API's units and names
-        (``slap_energy_J``, ``blowby_l_min``, per-bearing fields, ...)
+    extras : the component's summary figures, typed and in SI
+        (:mod:`solver.extras`: ``SkirtExtras``, ``RingsExtras``, ``BearingsExtras``);
+        :mod:`api.export` gives them the API's names and units
     convergence : ``cycles`` taken, final ``residual`` and anything else worth reporting
     """
 
@@ -95,7 +97,7 @@ class ComponentResult:
     series: Mapping[str, np.ndarray]
     power_loss: float
     friction_work: float
-    extras: Mapping[str, object] = field(default_factory=dict)
+    extras: Extras | None = None
     convergence: Mapping[str, float] = field(default_factory=dict)
 
 

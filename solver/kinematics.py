@@ -97,10 +97,12 @@ def crank_geometry(train: CrankTrain, crank_offset: float) -> CrankGeometry:
     l0, rc0 = train.rod_length, train.crank_radius
     if not (rc0 > 0.0 and l0 > rc0):
         raise InputError(
-            "rod_length",
+            "engine.crank_train.rod_length",
             l0,
-            f"> crank radius {rc0:.6g} m",
+            "> crank radius {}",
             "the con-rod must be longer than the crank",
+            bounds=(rc0,),
+            unit="m",
         )
     rod_length, crank_radius = _adjusted_rod_and_crank(train, crank_offset)
     geom = CrankGeometry(
@@ -157,26 +159,32 @@ def check_feasible(geom: CrankGeometry, train: CrankTrain) -> None:
     l, rc, e = geom.rod_length, geom.crank_radius, geom.total_offset
     if rc <= 0.0 or l <= rc:
         raise InputError(
-            "rod_length",
+            "engine.crank_train.rod_length",
             l,
-            f"> crank radius {rc:.6g} m",
+            "> crank radius {}",
             "the con-rod must be longer than the crank",
+            bounds=(rc,),
+            unit="m",
         )
     # |M| = |rc sin(theta) - e| reaches rc + |e| over a cycle; it must stay below l
     if rc + abs(e) >= l:
         raise InputError(
             "crank_offset",
             geom.crank_offset,
-            f"|Co - Cp| < l - rc = {l - rc:.6g} m",
+            "|Co - Cp| < l - rc = {}",
             "the rod lever M reaches the rod length and the crank locks",
+            bounds=(l - rc,),
+            unit="m",
         )
     limit = max_crank_offset(train)
     if abs(geom.crank_offset) > limit:
         raise InputError(
             "crank_offset",
             geom.crank_offset,
-            f"|Co| <= {limit:.6g} m",
+            "|Co| <= {}",
             "the big end would strike the cylinder liner's lower edge",
+            bounds=(limit,),
+            unit="m",
         )
 
 

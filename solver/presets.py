@@ -174,7 +174,7 @@ def load_preset(
     set (defaults: :class:`Combustion`).
     """
     if load not in LOAD_PRESETS:
-        raise InputError("operating_point.load", load, f"one of {sorted(LOAD_PRESETS)}")
+        raise InputError("operating_point.pressure", load, f"one of {sorted(LOAD_PRESETS)}")
     table = LOAD_PRESETS[load]
     speeds = sorted(table)
 
@@ -226,7 +226,7 @@ def load_presets_markdown(engine: Engine = PAPER_L4) -> str:
             )
             rows.append(
                 f"| {load} | {speed:.0f} | {lp.intake_pressure * 1e-5:.2f} | {lp.start_deg:.2f} "
-                f"| {lp.duration_deg:.0f} | {target} | {info['peak_pressure_bar']:.1f} "
-                f"| {info['peak_deg_atdc']:.1f} | {info['imep_bar']:.1f} |"
+                f"| {lp.duration_deg:.0f} | {target} | {info['peak_pressure'] * 1e-5:.1f} "
+                f"| {info['peak_deg_atdc']:.1f} | {info['imep'] * 1e-5:.1f} |"
             )
     return "\n".join(rows)

@@ -47,6 +47,10 @@ OVERLAP_DEG = 10.0
 """Half width of the exhaust-to-intake blend around the gas-exchange TDC [deg]."""
 
 
+T = "operating_point.pressure"
+"""The solver path of the pressure source, in :class:`solver.params.OperatingPoint`."""
+
+
 @dataclass(frozen=True)
 class PressureTrace:
     """Absolute cylinder pressure ``p`` [Pa] over the crank angles asked for, and
@@ -68,8 +72,8 @@ def cylinder_pressure(
         p = measured_spline(source)(phi + 360.0)
         if np.any(p <= 0.0):
             raise InputError(
-                "trace.pressure_bar",
-                float(p.min()) * 1e-5,
+                "operating_point.pressure.pressure",
+                float(p.min()),
                 "> 0",
                 "the spline of the trace "
                 "goes below zero: give more points where the pressure changes fast",
@@ -87,27 +91,27 @@ def measured_spline(trace: MeasuredPressure) -> CubicSpline:
     deg = np.asarray(trace.crank_deg, dtype=float)
     p = np.asarray(trace.pressure, dtype=float)
     if deg.shape != p.shape or deg.ndim != 1:
-        raise InputError("trace", f"{deg.size} angles, {p.size} pressures", "equal lengths")
+        raise InputError(T, f"{deg.size} angles, {p.size} pressures", "equal lengths")
     if deg.size < 8:
-        raise InputError("trace.crank_deg", deg.size, ">= 8 points")
+        raise InputError(f"{T}.crank_deg", deg.size, ">= 8 points")
     if not np.all(np.isfinite(deg)) or not np.all(np.isfinite(p)):
-        raise InputError("trace", "NaN or infinity", "finite numbers")
+        raise InputError(T, "NaN or infinity", "finite numbers")
     if np.any(np.diff(deg) <= 0.0):
         i = int(np.argmax(np.diff(deg) <= 0.0))
         raise InputError(
-            "trace.crank_deg", float(deg[i + 1]), f"> {deg[i]}", "angles must strictly increase"
+            f"{T}.crank_deg", float(deg[i + 1]), f"> {deg[i]}", "angles must strictly increase"
         )
     if deg[0] < 0.0 or deg[-1] > 720.0:
-        raise InputError("trace.crank_deg", [float(deg[0]), float(deg[-1])], "within [0, 720]")
+        raise InputError(f"{T}.crank_deg", [float(deg[0]), float(deg[-1])], "within [0, 720]")
     if np.any(p <= 0.0):
-        raise InputError("trace.pressure_bar", float(p.min()) * 1e-5, "> 0 (absolute pressure)")
+        raise InputError(f"{T}.pressure", float(p.min()), "> 0 (absolute pressure)", unit="Pa")
     span = deg[-1] - deg[0]
     if span > 720.0 - 1e-9:
         # both ends given: they are the same instant of the cycle
         if abs(p[-1] - p[0]) > 1e-3 * max(p[0], p[-1]):
             raise InputError(
-                "trace.pressure_bar",
-                [float(p[0]) * 1e-5, float(p[-1]) * 1e-5],
+                f"{T}.pressure",
+                [float(p[0]), float(p[-1])],
                 "equal at 0 and 720 deg",
                 "the trace must be periodic",
             )
@@ -115,7 +119,7 @@ def measured_spline(trace: MeasuredPressure) -> CubicSpline:
     gap = deg[0] + 720.0 - deg[-1]
     if np.max(np.append(np.diff(deg), gap)) > 30.0:
         raise InputError(
-            "trace.crank_deg", float(gap), "gaps <= 30 deg", "the trace must cover the cycle"
+            f"{T}.crank_deg", float(gap), "gaps <= 30 deg", "the trace must cover the cycle"
         )
     return CubicSpline(
         np.append(deg, deg[0] + 720.0),
@@ -146,12 +150,11 @@ def synthetic_cycle(
         q = _energy_for_peak(p_motored, p_unit, target.peak_pressure)
     if q < 0.0:
         raise InputError(
-            "load",
-            _target_text(target),
+            *_target_path(target),
             "above the motored cycle",
             "the target is below what the engine reaches without combustion",
         )
-    info = {"fuel_energy_J": q, "start_deg_atdc": comb.start_deg, "duration_deg": comb.duration_deg}
+    info = {"fuel_energy": q, "start_deg_atdc": comb.start_deg, "duration_deg": comb.duration_deg}
     return phi, p_motored + q * p_unit, info
 
 
@@ -220,7 +223,7 @@ def _energy_for_peak(p_motored: np.ndarray, p_unit: np.ndarray, peak: float) -> 
     while (p_motored + hi * p_unit).max() < peak:
         hi *= 2.0
         if hi > 1e6:
-            raise InputError("load.peak_bar", peak * 1e-5, "reachable by combustion")
+            raise InputError(f"{T}.target.peak_pressure", peak, "reachable by combustion")
     return float(brentq(lambda q: (p_motored + q * p_unit).max() - peak, 0.0, hi, xtol=1e-9))
 
 
@@ -253,7 +256,7 @@ def _phase_for_peak_angle(comb: Combustion, geom: CrankGeometry, target: PeakTar
         start = brentq(peak_angle, lo, hi, xtol=1e-3)
     except ValueError as exc:
         raise InputError(
-            "load.peak_deg_atdc",
+            f"{T}.target.peak_deg_atdc",
             target.peak_deg_atdc,
             "reachable with the burn duration",
             f"no start of combustion in [{lo}, {hi}] deg ATDC puts the peak there",
@@ -266,37 +269,39 @@ def _figures(phi: np.ndarray, p: np.ndarray, geom: CrankGeometry) -> dict[str, f
     ph, pp = phi[order], p[order]
     peak, angle = _peak(ph, pp)
     return {
-        "peak_pressure_bar": peak * 1e-5,
+        "peak_pressure": peak,
         "peak_deg_atdc": angle,
-        "imep_bar": _imep(pp, _volume(geom, ph), geom) * 1e-5,
+        "imep": _imep(pp, _volume(geom, ph), geom),
     }
 
 
-def _target_text(target: FuelEnergy | PeakTarget | ImepTarget) -> str:
+def _target_path(target: FuelEnergy | PeakTarget | ImepTarget) -> tuple[str, float]:
+    """The solver path and SI value of a load target."""
     if isinstance(target, PeakTarget):
-        return f"peak {target.peak_pressure * 1e-5:g} bar"
+        return f"{T}.target.peak_pressure", target.peak_pressure
     if isinstance(target, ImepTarget):
-        return f"IMEP {target.imep * 1e-5:g} bar"
-    return f"{target.energy:g} J"
+        return f"{T}.target.imep", target.imep
+    return f"{T}.target.energy", target.energy
 
 
 def _check_combustion(comb: Combustion) -> None:
     checks = [
-        ("combustion.intake_pressure_bar", comb.intake_pressure * 1e-5, 0.1, 4.0),
-        ("combustion.exhaust_pressure_bar", comb.exhaust_pressure * 1e-5, 0.5, 4.0),
-        ("combustion.polytropic_index", comb.polytropic_index, 1.05, 1.45),
-        ("combustion.duration_deg", comb.duration_deg, 5.0, 150.0),
-        ("combustion.start_deg_atdc", comb.start_deg, -90.0, 60.0),
-        ("combustion.ivc_deg_atdc", comb.ivc_deg, -260.0, -100.0),
-        ("combustion.evo_deg_atdc", comb.evo_deg, 90.0, 200.0),
-        ("combustion.blowdown_deg", comb.blowdown_deg, 5.0, 150.0),
+        ("intake_pressure", comb.intake_pressure, 0.1e5, 4.0e5, "Pa"),
+        ("exhaust_pressure", comb.exhaust_pressure, 0.5e5, 4.0e5, "Pa"),
+        ("polytropic_index", comb.polytropic_index, 1.05, 1.45, ""),
+        ("duration_deg", comb.duration_deg, 5.0, 150.0, "deg"),
+        ("start_deg", comb.start_deg, -90.0, 60.0, "deg"),
+        ("ivc_deg", comb.ivc_deg, -260.0, -100.0, "deg"),
+        ("evo_deg", comb.evo_deg, 90.0, 200.0, "deg"),
+        ("blowdown_deg", comb.blowdown_deg, 5.0, 150.0, "deg"),
     ]
-    for name, value, lo, hi in checks:
+    for name, value, lo, hi, unit in checks:
         if not lo <= value <= hi:
-            raise InputError(name, value, f"[{lo}, {hi}]")
+            path = f"{T}.combustion.{name}"
+            raise InputError(path, value, "[{}, {}]", bounds=(lo, hi), unit=unit)
     if comb.evo_deg + comb.blowdown_deg > 360.0 - OVERLAP_DEG:
         raise InputError(
-            "combustion.blowdown_deg",
+            f"{T}.combustion.blowdown_deg",
             comb.blowdown_deg,
             f"<= {360.0 - OVERLAP_DEG - comb.evo_deg} deg",
             "blow-down must end before the exhaust TDC",

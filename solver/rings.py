@@ -74,6 +74,7 @@ import numpy as np
 
 from solver import blowby
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
+from solver.extras import FilmOil, FixedViscosity, RingsExtras, Span
 from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
@@ -134,7 +135,7 @@ class FaceProfile:
     def validate(self, where: str, width: float) -> None:
         if self.table is None:
             if not (math.isfinite(self.crown_height) and self.crown_height >= 0.0):
-                raise InputError(f"{where}.crown_height", self.crown_height, ">= 0 m")
+                raise InputError(f"{where}.crown_height", self.crown_height, ">= 0")
             if not math.isfinite(self.crown_offset):
                 raise InputError(f"{where}.crown_offset", self.crown_offset, "finite")
             return
@@ -219,11 +220,13 @@ class Ring:
         total = 0.0
         for j, land in enumerate(self.lands):
             if not (math.isfinite(land.width) and land.width > 0.0):
-                raise InputError(f"{where}.lands[{j}].width", land.width, "> 0 m")
+                raise InputError(f"{where}.lands[{j}].width", land.width, "> 0")
             land.profile.validate(f"{where}.lands[{j}].profile", land.width)
             total += land.width
         if total > self.width * (1.0 + 1e-9):
-            raise InputError(f"{where}.lands", total, f"<= ring width {self.width} m")
+            raise InputError(
+                f"{where}.lands", total, "<= ring width {}", bounds=(self.width,), unit="m"
+            )
         if self.back_pressure not in ("max", "above", "below"):
             raise InputError(f"{where}.back_pressure", self.back_pressure, "max | above | below")
 
@@ -301,7 +304,7 @@ class RingPack:
             )
         for k, v in enumerate(self.land_volumes):
             if not (math.isfinite(v) and v > 0.0):
-                raise InputError(f"land_volumes[{k}]", v, "> 0 m^3")
+                raise InputError(f"land_volumes[{k}]", v, "> 0")
         if self.viscosity is not None and not (
             math.isfinite(self.viscosity) and self.viscosity > 0.0
         ):
@@ -327,7 +330,7 @@ class RingPack:
         if not 1.0 / 9.0 <= self.gamma <= 9.0:
             raise InputError("gamma", self.gamma, "[1/9, 9] (Patir-Cheng fits)")
         if self.oil_film is not None and not (math.isfinite(self.oil_film) and self.oil_film > 0):
-            raise InputError("oil_film", self.oil_film, "> 0 m or None (flooded)")
+            raise InputError("oil_film", self.oil_film, "> 0 or None (flooded)")
         if not 1.0 < self.kappa < 2.0:
             raise InputError("kappa", self.kappa, "1 < kappa < 2")
 
@@ -801,7 +804,7 @@ def ring_film(
     u = -speed  # the liner's speed in the ring's frame, along +z
     if viscosity is None:
         if pack.viscosity is None:
-            raise InputError("rings.viscosity", None, "a number, or the engine's oil")
+            raise InputError("engine.rings.viscosity", None, "a number, or the engine's oil")
         viscosity = lube.FilmViscosity.fixed(pack.viscosity, n)
     vis = viscosity
     if vis.eta0.shape != (n,):
@@ -981,9 +984,10 @@ def solve_rings(
     (:attr:`RingFilm.contact_share`), ``rings_power``, ``blowby`` (mass flow past the last
     ring into the crankcase), ``land{k}_pressure``. ``power_loss`` is the cycle mean
     of the ring-pack power of one cylinder, ``friction_work`` its integral over the
-    cycle. ``extras["blowby_l_min"]``: the cycle-mean blow-by of **one cylinder** in
-    litres per minute at 1 bar and 20 °C (times the cylinder count for the engine).
-    ``extras["oil"]["rings"]``: the viscosity the films used (:func:`_oil_summary`);
+    cycle. ``extras`` (:class:`solver.extras.RingsExtras`): ``blowby_volume_flow``, the
+    cycle-mean blow-by of **one cylinder** as a volume flow at 1 bar and 20 °C [m^3/s]
+    (times the cylinder count for the engine), and ``oil``, the viscosity the films used
+    (:func:`_oil_summary`);
     ``temperatures`` the liner's under the rings [K] when the oil gave ``viscosity``.
     """
     sol = solve_ring_pack(state, params, numerics, viscosity)
@@ -999,16 +1003,13 @@ def solve_rings(
     for k in range(sol.labyrinth.pressures.shape[0]):
         series[f"land{k + 1}_pressure"] = sol.labyrinth.pressures[k].copy()
     power = float(np.mean(sol.power))
-    lpm = float(np.mean(sol.blowby)) / blowby.STANDARD_DENSITY * 60e3
+    flow = float(np.mean(sol.blowby)) / blowby.STANDARD_DENSITY
     return ComponentResult(
         name="rings",
         series=series,
         power_loss=power,
         friction_work=power * state.cycle_time,
-        extras={
-            "blowby_l_min": lpm,
-            "oil": {"rings": _oil_summary(state, params, sol, viscosity, temperatures)},
-        },
+        extras=RingsExtras(flow, _oil_summary(state, params, sol, viscosity, temperatures)),
         convergence={
             "cycles": float(max(f.cycles for f in sol.films)),
             "residual": float(max(f.residual for f in sol.films)),
@@ -1026,14 +1027,13 @@ def _oil_summary(
     sol: RingPackSolution,
     vis: lube.FilmViscosity | None,
     temps: np.ndarray | None,
-) -> dict[str, object]:
-    """What the ring films' oil was, in the API's units: the source, the low-shear
+) -> FixedViscosity | FilmOil:
+    """What the ring films' oil was (SI): the fixed viscosity, or the low-shear
     viscosity over the cycle, and the effective viscosity, the friction-power-weighted
     mean over the pack and the cycle of each ring's viscosity at its least film and
     its Couette rate ``|U|/h_m``."""
     if vis is None:
-        return {"source": "fixed", "viscosity_mPa_s": float(pack.viscosity) * 1e3,
-                "effective_viscosity_mPa_s": float(pack.viscosity) * 1e3}  # fmt: skip
+        return FixedViscosity(float(pack.viscosity))
     speed = np.abs(np.asarray(state.kin.Yd, float))
     k = np.arange(speed.size)
     num = 0.0
@@ -1042,17 +1042,12 @@ def _oil_summary(
         eta = vis.at(k, speed / film.min_film)
         num += float(np.sum(eta * film.power))
         den += float(np.sum(film.power))
-    out: dict[str, object] = {
-        "source": "oil",
-        "low_shear_viscosity_mPa_s": {"min": float(vis.eta0.min()) * 1e3,
-                                      "max": float(vis.eta0.max()) * 1e3},
-        "effective_viscosity_mPa_s": (num / den if den > 0.0 else float(vis.eta0.mean())) * 1e3,
-        "shear_thinning": vis.thinning,
-    }  # fmt: skip
-    if temps is not None:
-        out["liner_temperature_C"] = {"min": float(temps.min()) - lube.CELSIUS,
-                                      "max": float(temps.max()) - lube.CELSIUS}  # fmt: skip
-    return out
+    return FilmOil(
+        low_shear_viscosity=Span(float(vis.eta0.min()), float(vis.eta0.max())),
+        effective_viscosity=num / den if den > 0.0 else float(vis.eta0.mean()),
+        shear_thinning=vis.thinning,
+        liner_temperature=None if temps is None else Span(float(temps.min()), float(temps.max())),
+    )
 
 
 def rings_component(state: CrankTrainState, case) -> ComponentResult:
@@ -1065,7 +1060,9 @@ def rings_component(state: CrankTrainState, case) -> ComponentResult:
         return solve_rings(state, pack)
     oil = getattr(case.engine, "oil", None)
     if oil is None:
-        raise InputError("rings.viscosity", None, "a number, or an engine.oil to take it from")
+        raise InputError(
+            "engine.rings.viscosity", None, "a number, or an engine.oil to take it from"
+        )
     temps = getattr(case.operating_point, "temperatures", None) or lube.DEFAULT_TEMPERATURES
     effects = getattr(case.options, "oil_effects", None)
     t_liner = ring_temperatures(state, temps)

@@ -91,6 +91,7 @@ from typing import Literal
 import numpy as np
 
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
+from solver.extras import FilmOil, FixedViscosity, SkirtExtras, Span
 from solver.lubrication import kernels as kern
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
@@ -152,7 +153,9 @@ def barrel_parabola(
 
 def _positive(name: str, value: float, upper: float = math.inf) -> None:
     if not (math.isfinite(value) and 0.0 < value < upper):
-        raise InputError(name, value, f"> 0 and < {upper:g}" if math.isfinite(upper) else "> 0")
+        if math.isfinite(upper):
+            raise InputError(name, value, "> 0 and < {}", bounds=(upper,))
+        raise InputError(name, value, "> 0")
 
 
 @dataclass(frozen=True)
@@ -185,21 +188,23 @@ class SkirtGeometry:
     cg_offset: float = 0.0
 
     def __post_init__(self) -> None:
-        _positive("skirt.length", self.length)
-        _positive("skirt.radius", self.radius)
-        _positive("skirt.clearance", self.clearance, 1e-3)
-        _positive("skirt.arc_deg", self.arc_deg, 180.0)
+        _positive("geometry.length", self.length)
+        _positive("geometry.radius", self.radius)
+        _positive("geometry.clearance", self.clearance, 1e-3)
+        _positive("geometry.arc_deg", self.arc_deg, 180.0)
         z = np.asarray(self.profile_z, float)
         d = np.asarray(self.profile_drop, float)
         if z.ndim != 1 or z.shape != d.shape or z.size < 2 or not np.all(np.diff(z) > 0.0):
-            raise InputError("skirt.profile_z", self.profile_z, "increasing, as long as the drops")
+            raise InputError(
+                "geometry.profile_z", self.profile_z, "increasing, as long as the drops"
+            )
         if not (np.all(np.isfinite(d)) and np.all(d >= 0.0)):
-            raise InputError("skirt.profile_drop", self.profile_drop, ">= 0")
+            raise InputError("geometry.profile_drop", self.profile_drop, ">= 0")
         if not (math.isfinite(self.ovality) and self.ovality >= 0.0):
-            raise InputError("skirt.ovality", self.ovality, ">= 0")
+            raise InputError("geometry.ovality", self.ovality, ">= 0")
         for name in ("pin_height", "cg_height", "cg_offset"):
             if not math.isfinite(getattr(self, name)):
-                raise InputError(f"skirt.{name}", getattr(self, name), "finite")
+                raise InputError(f"geometry.{name}", getattr(self, name), "finite")
 
     def drop(self, z: np.ndarray) -> np.ndarray:
         """Barrel drop ``f(z)`` [m]."""
@@ -220,9 +225,9 @@ class PistonInertia:
     piston_inertia: float
 
     def __post_init__(self) -> None:
-        _positive("skirt.piston_mass", self.piston_mass)
-        _positive("skirt.pin_mass", self.pin_mass)
-        _positive("skirt.piston_inertia", self.piston_inertia)
+        _positive("inertia.piston_mass", self.piston_mass)
+        _positive("inertia.pin_mass", self.pin_mass)
+        _positive("inertia.piston_inertia", self.piston_inertia)
 
 
 @dataclass(frozen=True)
@@ -247,15 +252,15 @@ class SkirtSurfaces:
     boundary_friction: float
 
     def __post_init__(self) -> None:
-        _positive("skirt.sigma_skirt", self.sigma_skirt, 1e-5)
-        _positive("skirt.sigma_liner", self.sigma_liner, 1e-5)
+        _positive("surfaces.sigma_skirt", self.sigma_skirt, 1e-5)
+        _positive("surfaces.sigma_liner", self.sigma_liner, 1e-5)
         if not (1.0 / 3.0 - 1e-12 <= self.gamma <= 9.0):
-            raise InputError("skirt.gamma", self.gamma, "1/3 .. 9")
-        _positive("skirt.n_beta_sigma", self.n_beta_sigma, 1.0)
-        _positive("skirt.sigma_over_beta", self.sigma_over_beta, 1.0)
-        _positive("skirt.composite_modulus", self.composite_modulus)
+            raise InputError("surfaces.gamma", self.gamma, "1/3 .. 9")
+        _positive("surfaces.n_beta_sigma", self.n_beta_sigma, 1.0)
+        _positive("surfaces.sigma_over_beta", self.sigma_over_beta, 1.0)
+        _positive("surfaces.composite_modulus", self.composite_modulus)
         if not (math.isfinite(self.boundary_friction) and 0.0 <= self.boundary_friction < 1.0):
-            raise InputError("skirt.boundary_friction", self.boundary_friction, "0 .. 1")
+            raise InputError("surfaces.boundary_friction", self.boundary_friction, "0 .. 1")
 
     @property
     def sigma(self) -> float:
@@ -304,21 +309,23 @@ class Lubricant:
     ring_distance: float = 3e-3
 
     def __post_init__(self) -> None:
-        _positive("skirt.viscosity", self.viscosity, 10.0)
+        _positive("lubricant.viscosity", self.viscosity, 10.0)
         if self.oil_film is not None:
-            _positive("skirt.oil_film", self.oil_film, 1e-3)
+            _positive("lubricant.oil_film", self.oil_film, 1e-3)
         if self.film not in ("mass_conserving", "reynolds"):
-            raise InputError("skirt.film", self.film, "mass_conserving | reynolds")
+            raise InputError("lubricant.film", self.film, "mass_conserving | reynolds")
         if self.film == "mass_conserving" and self.oil_film is not None:
             raise InputError(
-                "skirt.oil_film", self.oil_film, "None with the mass-conserving film",
+                "lubricant.oil_film", self.oil_film, "None with the mass-conserving film",
                 "the mass-conserving film takes its oil from lower_liner_film and the "
                 "oil-control ring; a static oil_film goes with film = reynolds",
             )  # fmt: skip
-        _positive("skirt.lower_liner_film", self.lower_liner_film, 1e-3)
-        _positive("skirt.ring_film", self.ring_film, 1e-3)
+        _positive("lubricant.lower_liner_film", self.lower_liner_film, 1e-3)
+        _positive("lubricant.ring_film", self.ring_film, 1e-3)
         if not (math.isfinite(self.ring_distance) and 0.0 <= self.ring_distance < 0.1):
-            raise InputError("skirt.ring_distance", self.ring_distance, "0 .. 0.1 m")
+            raise InputError(
+                "lubricant.ring_distance", self.ring_distance, "0 .. {}", bounds=(0.1,), unit="m"
+            )
 
     @property
     def mass_conserving(self) -> bool:
@@ -1639,7 +1646,7 @@ def _result(
         series=series,
         power_loss=power_loss,
         friction_work=friction_work,
-        extras={"slap_energy_J": slap},
+        extras=SkirtExtras(slap_energy=slap),
         convergence=convergence,
     )
 
@@ -1728,15 +1735,14 @@ def skirt_component(state: CrankTrainState, case) -> ComponentResult:
     :data:`PAPER_L4_SKIRT`, with :class:`SkirtNumerics` defaults. With
     ``engine.skirt_from_oil`` the film takes the engine's oil at each crank step
     (:func:`skirt_viscosity`) at the operating point's temperatures, and
-    ``extras["oil"]["skirt"]`` says what it used; else the lubricant's fixed viscosity.
+    ``extras.oil`` (:class:`solver.extras.FilmOil`) says what it used; else the
+    lubricant's fixed viscosity.
     """
     params = case.engine.skirt or PAPER_L4_SKIRT
     oil = case.engine.oil
-    eta_fixed = params.lubricant.viscosity * 1e3
     if oil is None or not case.engine.skirt_from_oil:
         result = solve_skirt(state, params)
-        used = {"source": "fixed", "viscosity_mPa_s": eta_fixed,
-                "effective_viscosity_mPa_s": eta_fixed}  # fmt: skip
+        used: FixedViscosity | FilmOil = FixedViscosity(params.lubricant.viscosity)
     else:
         temps = case.operating_point.temperatures or lube.DEFAULT_TEMPERATURES
         vis, t = skirt_viscosity(state, params, oil, temps, case.options.oil_effects)
@@ -1748,22 +1754,13 @@ def skirt_component(state: CrankTrainState, case) -> ComponentResult:
         speed = np.abs(np.asarray(state.kin.Yd, float))
         eta = vis.at(np.arange(t.size), speed / np.maximum(h_min, 1e-9))
         mean = float(np.sum(eta * power) / np.sum(power)) if power.sum() > 0 else float(eta.mean())
-        used = {
-            "source": "oil",
-            "low_shear_viscosity_mPa_s": {
-                "min": float(vis.eta0.min()) * 1e3,
-                "max": float(vis.eta0.max()) * 1e3,
-            },
-            "effective_viscosity_mPa_s": mean * 1e3,
-            "shear_thinning": vis.thinning,
-            "liner_temperature_C": {
-                "min": float(t.min()) - lube.CELSIUS,
-                "max": float(t.max()) - lube.CELSIUS,
-            },
-        }  # fmt: skip  (the rings' shape, solver.rings._oil_summary)
-    extras = dict(result.extras)
-    extras["oil"] = {"skirt": used}
-    return replace(result, extras=extras)
+        used = FilmOil(
+            low_shear_viscosity=Span(float(vis.eta0.min()), float(vis.eta0.max())),
+            effective_viscosity=mean,
+            shear_thinning=vis.thinning,
+            liner_temperature=Span(float(t.min()), float(t.max())),
+        )  # the rings' shape, solver.rings._oil_summary
+    return replace(result, extras=replace(result.extras, oil=used))
 
 
 def with_changes(params: SkirtParams, **changes) -> SkirtParams:

@@ -17,7 +17,9 @@ from collections.abc import Callable
 from typing import Any, NamedTuple, Protocol
 
 import solver
+from api import export
 from api.schemas.case import CaseCreate
+from api.schemas.paths import describe_input_error
 from api.schemas.units import DEFAULT_ENGINE
 from solver import InputError, run_case
 
@@ -51,7 +53,7 @@ class EventSink(Protocol):
 def solve(request: dict[str, Any], progress: Progress | None = None) -> SolveOutput:
     """Validate the request with the API's schema, run the case, export it."""
     result = run_case(CaseCreate.model_validate(request).to_case(), progress)
-    return result.export_summary(), result.export_series()
+    return export.summary(result), export.series(result)
 
 
 WARM_REQUEST: dict[str, Any] = {
@@ -137,8 +139,8 @@ def run(
             return fn(request, lambda fraction: _emit("progress", job_id, attempt, fraction))
     except (_Timeout, solver.TimeLimitExceeded):
         raise SolveError(f"timed out after {limit:g} s") from None
-    except InputError as exc:
-        raise SolveError(str(exc)) from None
+    except InputError as exc:  # in the API's names and units, as a 422 would say it
+        raise SolveError(describe_input_error(exc)[1]) from None
     except Exception as exc:
         raise SolveError(f"{type(exc).__name__}: {exc}") from None
     finally:

@@ -9,6 +9,7 @@ from typing import Any
 from fastapi import APIRouter, Request
 from fastapi.exceptions import RequestValidationError
 
+from api.export import STEADY_FIELDS, api_error
 from api.jobs.worker import SolveError, timed_task
 from api.problems import problem
 from api.routes import ManagerDep, SettingsDep, problem_responses
@@ -18,17 +19,6 @@ from solver.lubrication.journal import JournalBearing, JournalSettings, steady_j
 
 router = APIRouter(prefix="/v1/bearings", tags=["bearings"])
 
-# solver field -> (request field, factor from SI to the request's unit)
-_FIELDS: dict[str, tuple[str, float]] = {
-    "diameter": ("diameter_mm", 1e3),
-    "length": ("length_mm", 1e3),
-    "clearance": ("radial_clearance_um", 1e6),
-    "viscosity": ("viscosity_mPa_s", 1e3),
-    "speed": ("speed_rpm", 30.0 / math.pi),
-    "load_N": ("load_N", 1.0),
-    "eccentricity_ratio": ("eccentricity_ratio", 1.0),
-}
-
 
 WAITING_PER_WORKER = 4
 """Steady solves that may wait for a pool slot, per worker, before 503."""
@@ -37,12 +27,17 @@ HARD_MARGIN_S = 60.0
 """The API stops waiting this long past the limit (a worker warming, a deaf solve)."""
 
 
-def _solve_steady(body: SteadyBearingRequest) -> SteadyBearingPublic | tuple[str, Any, str, str]:
-    """In a pool worker: the answer, or the solver's ``InputError`` as plain values."""
+SteadyRefusal = tuple[str, Any, str, str, tuple[float, ...], str]
+"""A solver ``InputError`` as plain values: path, value, limit, reason, bounds, unit."""
+
+
+def _solve_steady(body: SteadyBearingRequest) -> SteadyBearingPublic | SteadyRefusal:
+    """In a pool worker: the answer, or the solver's ``InputError`` as plain values
+    (they cross the process boundary, the exception's keywords would not)."""
     try:
         return _steady(body)
     except InputError as exc:
-        return (exc.field, exc.value, str(exc.limit), exc.reason or "")
+        return (exc.path, exc.value, exc.limit, exc.reason, exc.bounds, exc.unit)
 
 
 @router.post(
@@ -90,14 +85,11 @@ async def steady_bearing(
     finally:
         state.steady_slots.release()
     if isinstance(out, tuple):
-        field, value, limit_text, reason = out
-        name, scale = _FIELDS.get(field, (field, 1.0))
-        value = value * scale if isinstance(value, float) else value
-        msg = f"{name} = {value!r} is outside its limit ({limit_text})"
-        if reason:
-            msg += f": {reason}"
+        path, value, limit_text, reason, bounds, unit = out
+        refused = InputError(path, value, limit_text, reason, bounds=bounds, unit=unit)
+        loc, msg, value = api_error(refused, STEADY_FIELDS)
         raise RequestValidationError(
-            [{"type": "input_limit", "loc": ("body", name), "msg": msg, "input": value}]
+            [{"type": "input_limit", "loc": ("body", *loc), "msg": msg, "input": value}]
         )
     return out
 

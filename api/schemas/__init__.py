@@ -49,10 +49,10 @@ from api.schemas.operating_point import (
     OperatingPointSchema,
     TraceSchema,
 )
-from api.schemas.paths import api_field, describe_input_error, input_validation_error
+from api.schemas.paths import describe_input_error, input_validation_error
 from api.schemas.responses import TERMINAL, CasePublic, CaseStatus, offset_warnings
 from api.schemas.summary import CaseSummary
-from api.schemas.units import DEFAULT_ENGINE, SI, _section_loc
+from api.schemas.units import DEFAULT_ENGINE, SI
 
 __all__ = [
     "DEFAULT_ENGINE",
@@ -85,8 +85,6 @@ __all__ = [
     "SkirtSchema",
     "TraceSchema",
     "_preset_engine",
-    "_section_loc",
-    "api_field",
     "describe_input_error",
     "input_validation_error",
     "offset_warnings",

@@ -13,6 +13,7 @@ from pydantic import (
     model_validator,
 )
 
+from api.export import section_error
 from api.schemas.crank_train import MAX_CYLINDERS
 from api.schemas.units import (
     _PRESET,
@@ -21,7 +22,6 @@ from api.schemas.units import (
     _example,
     _limit_error,
     _Section,
-    _section_error,
     _validation_error,
 )
 from solver.bearings import (
@@ -257,8 +257,7 @@ class SkirtSchema(_Section):
         try:  # the solver's own checks; radius and masses come with the engine
             self.to_solver(**_UNIT_CONTEXT, **self.oil_context())
         except InputError as exc:
-            bad = InputError(exc.field.removeprefix("skirt."), exc.value, exc.limit, exc.reason)
-            raise _section_error(type(self), bad) from None
+            raise section_error(type(self), exc) from None
         return self
 
     def oil_context(self) -> dict[str, float]:
@@ -510,7 +509,7 @@ class RingsSchema(_Section):
         try:
             self.to_solver().validate()
         except InputError as exc:
-            raise _section_error(type(self), exc) from None
+            raise section_error(type(self), exc) from None
         return self
 
 

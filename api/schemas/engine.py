@@ -24,6 +24,7 @@ from pydantic import (
     model_validator,
 )
 
+from api.export import section_error
 from api.schemas.components import (
     _RINGS,
     _SKIRT,
@@ -46,7 +47,6 @@ from api.schemas.units import (
     _example,
     _limit_error,
     _Section,
-    _section_error,
     _validation_error,
 )
 from solver.bearings import VISCOSITY, default_bearings
@@ -143,9 +143,7 @@ class EngineSchema(BaseModel):
             try:
                 self.skirt.to_solver(**self._skirt_context(), **self.skirt.oil_context())
             except InputError as exc:
-                field = exc.field.removeprefix("skirt.")
-                bad = InputError(field, exc.value, exc.limit, exc.reason)
-                raise _section_error(SkirtSchema, bad, (*prefix, "skirt")) from None
+                raise section_error(SkirtSchema, exc, (*prefix, "skirt")) from None
         if "bearings" not in components:
             return
         n_mains = len(self.crankshaft.firing_order) + 1

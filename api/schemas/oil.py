@@ -13,7 +13,8 @@ from pydantic import (
     model_validator,
 )
 
-from api.schemas.units import _STRICT, _in_api_units, _limit_error, _validation_error
+from api.export import CASE_FIELDS, api_error
+from api.schemas.units import _STRICT, _limit_error, _validation_error
 from solver.lubrication import oil as lube
 from solver.params import InputError
 
@@ -91,9 +92,8 @@ class OilSchema(BaseModel):
         try:
             self.to_solver()
         except InputError as exc:
-            field = exc.field.removeprefix("oil.")
-            loc = ("points",) if field.startswith("points") else (field,)
-            raise _limit_error(loc, _in_api_units(exc.value, 1.0), exc.limit, exc.reason) from None
+            loc, msg, value = api_error(exc.within("engine"), CASE_FIELDS, ("engine", "oil"))
+            raise _validation_error(loc, "input_limit", msg, value) from None
         return self
 
     def to_solver(self) -> lube.Oil:

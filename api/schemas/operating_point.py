@@ -17,7 +17,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from api.schemas.paths import input_validation_error
+from api.export import CASE_FIELDS, api_error
 from api.schemas.units import SI, _clean, _example, _si_of, _validation_error
 from api.traces import convention_mistake
 from solver.lubrication import oil as lube
@@ -136,7 +136,8 @@ class TraceSchema(BaseModel):
         try:
             measured_spline(self.to_solver())
         except InputError as exc:
-            raise input_validation_error(exc, strip=("operating_point", "load", "trace")) from None
+            loc, msg, value = api_error(exc, CASE_FIELDS, ("operating_point", "load", "trace"))
+            raise _validation_error(loc, "input_limit", msg, value) from None
         return self
 
     def to_solver(self) -> MeasuredPressure:

@@ -2,8 +2,8 @@
 documents what a case answers (``CasePublic.summary``), and the study maths
 (:mod:`api.studies`) reads named fields.
 
-The solver writes the summary (``solver.result.Result.export_summary`` and each
-component's extras); the store keeps it as JSON. Each model here allows fields it does
+:func:`api.export.summary` writes the summary from the solver's SI result (and each
+component's typed extras); the store keeps it as JSON. Each model here allows fields it does
 not know, kept as stored (a later solver's, or one an earlier version had), and a
 section or figure that a case does not have is absent, never null: an unsolved
 component has no figures, a case without an oil no ``oil`` section. A summary stored by

@@ -182,7 +182,7 @@ class SweepBase(BaseModel):
             # the load cannot be met at 0 mm: the 0 mm cell fails with the reason when
             # solved; the others are left as given and say the same
             return op
-        held = {"imep_bar": float(f"{trace.info['imep_bar']:.6g}")}
+        held = {"imep_bar": float(f"{trace.info['imep'] * 1e-5:.6g}")}
         try:  # within the IMEP a load may ask for; else as given (it fails at 0 mm too)
             LoadSpec.model_validate(held)
         except ValidationError:

@@ -184,9 +184,7 @@ def vogel_fit(points: tuple[tuple[float, float], ...]) -> tuple[float, float, fl
     (t1, n1), (t2, n2), (t3, n3) = pts
     y1, y2, y3 = math.log(n1), math.log(n2), math.log(n3)
     if not (y1 > y2 > y3):
-        raise InputError(
-            "oil.points", [n * 1e6 for _, n in pts], "viscosities falling with temperature"
-        )
+        raise InputError("oil.points", [n for _, n in pts], "viscosities falling with temperature")
     r = (y1 - y2) / (y2 - y3)
     den = (t2 - t1) - r * (t3 - t2)
     if den == 0.0:
@@ -195,9 +193,11 @@ def vogel_fit(points: tuple[tuple[float, float], ...]) -> tuple[float, float, fl
     if not c < t1:
         raise InputError(
             "oil.points",
-            [n * 1e6 for _, n in pts],
-            f"a Vogel law with its pole below {t1 - CELSIUS:g} C",
-            f"these points put it at {c - CELSIUS:.1f} C",
+            [n for _, n in pts],
+            "a Vogel law with its pole below {}",
+            f"these points put it at {c:.2f} K",
+            bounds=(t1,),
+            unit="K",
         )
     b = (y1 - y2) / (1.0 / (t1 - c) - 1.0 / (t2 - c))
     a = math.exp(y1 - b / (t1 - c))
@@ -253,9 +253,17 @@ class Oil:
             raise InputError("oil.points", len(pts), "2 (Walther) or 3 (Vogel) points")
         for k, (t, n) in enumerate(pts):
             if not (math.isfinite(t) and 200.0 < t < 600.0):
-                raise InputError(f"oil.points[{k}].temperature", t, "200 K < T < 600 K")
+                raise InputError(
+                    f"oil.points[{k}].temperature", t, "{} < T < {}", bounds=(200, 600), unit="K"
+                )
             if not (math.isfinite(n) and 1e-7 < n < 1.0):
-                raise InputError(f"oil.points[{k}].kinematic_viscosity", n, "1e-7..1 m^2/s")
+                raise InputError(
+                    f"oil.points[{k}].kinematic_viscosity",
+                    n,
+                    "{} to {}",
+                    bounds=(1e-7, 1.0),
+                    unit="m^2/s",
+                )
         if any(pts[k + 1][0] - pts[k][0] < 1.0 for k in range(len(pts) - 1)):
             raise InputError("oil.points", [t for t, _ in pts], "temperatures 1 K apart or more")
         if not all(pts[k + 1][1] < pts[k][1] for k in range(len(pts) - 1)):
@@ -263,13 +271,21 @@ class Oil:
                 "oil.points", [n for _, n in pts], "viscosities falling with temperature"
             )
         if not (math.isfinite(self.density) and 500.0 < self.density < 1500.0):
-            raise InputError("oil.density", self.density, "500..1500 kg/m^3")
+            raise InputError(
+                "oil.density", self.density, "{} to {}", bounds=(500, 1500), unit="kg/m^3"
+            )
         for name in ("specific_heat", "cross_rate", "cross_exponent", "density_temperature"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0.0):
                 raise InputError(f"oil.{name}", v, "> 0")
         if not (math.isfinite(self.pressure_viscosity) and 0.0 <= self.pressure_viscosity < 1e-7):
-            raise InputError("oil.pressure_viscosity", self.pressure_viscosity, "0..1e-7 1/Pa")
+            raise InputError(
+                "oil.pressure_viscosity",
+                self.pressure_viscosity,
+                "{} to {}",
+                bounds=(0.0, 1e-7),
+                unit="1/Pa",
+            )
         if len(pts) == 3:
             vogel_fit(pts)  # raises if the points make no Vogel law
         if self.hths is not None:
@@ -281,8 +297,10 @@ class Oil:
                 raise InputError(
                     "oil.hths",
                     h,
-                    f"> 0.3 of the low-shear viscosity at 150 C, {0.3 * eta0:.4g} Pa s",
+                    f"> 0.3 of the low-shear viscosity at {HTHS_TEMPERATURE:g} K, {{}}",
                     "a second plateau below that makes the Cross law negative",
+                    bounds=(0.3 * eta0,),
+                    unit="Pa s",
                 )
 
     @property
@@ -533,7 +551,13 @@ class Temperatures:
         for name in ("oil", "liner_top", "liner_bottom"):
             v = getattr(self, name)
             if not (math.isfinite(v) and 230.0 <= v <= 520.0):
-                raise InputError(f"temperatures.{name}", v, "230..520 K (-43..247 C)")
+                raise InputError(
+                    f"operating_point.temperatures.{name}",
+                    v,
+                    "{} to {}",
+                    bounds=(230.0, 520.0),
+                    unit="K",
+                )
 
     @property
     def liner_mid(self) -> float:

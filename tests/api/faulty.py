@@ -42,7 +42,9 @@ def misbehave(request: dict[str, Any], progress: Progress | None = None) -> Solv
         finally:
             STOPPED_MARK.write_text(f"{time.monotonic() - started:.3f}")
     if offset == BAD_INPUT:
-        raise InputError("crank_offset", 0.017, "|Co| <= 0.001 m", "made up for a test")
+        raise InputError(
+            "crank_offset", 0.017, "|Co| <= {}", "made up for a test", bounds=(0.001,), unit="m"
+        )
     return solve(request, progress)
 
 

@@ -195,7 +195,7 @@ async def test_solver_input_error_fails_the_case_verbatim(
     assert r.status_code == 200
     case = r.json()
     assert case["status"] == "failed"
-    assert case["error"].startswith("load = 'peak 5 bar' is outside its limit")
+    assert case["error"].startswith("peak_bar = 5.0 is outside its limit (above the motored")
     assert "summary" not in case
     series = await client.get(f"/v1/cases/{case['id']}/series")
     assert series.status_code == 409

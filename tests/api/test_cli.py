@@ -37,7 +37,7 @@ def test_solve_prints_the_summary(tmp_path: Path, capsys: pytest.CaptureFixture[
         ),
         (
             case_body(operating_point={"speed_rpm": 2000, "load": {"peak_bar": 5}}),
-            "operating_point.load: load = 'peak 5 bar'",
+            "operating_point.load.peak_bar: peak_bar = 5.0 is outside its limit",
         ),
     ],
 )

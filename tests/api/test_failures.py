@@ -56,7 +56,8 @@ async def _failed(client: httpx.AsyncClient, offset: float) -> str:
 async def test_input_error_text_passes_verbatim(fclient: httpx.AsyncClient) -> None:
     error = await _failed(fclient, faulty.BAD_INPUT)
     assert error == (
-        "crank_offset = 0.017 is outside its limit (|Co| <= 0.001 m): made up for a test"
+        # the solver's SI error in the request's names and units, as a 422 says it
+        "crank_offset_mm = 17.0 is outside its limit (|Co| <= 1 mm): made up for a test"
     )
 
 

@@ -13,6 +13,7 @@ from typing import Any
 import httpx
 import pytest
 
+from api import export
 from api.plots import Size, case_figure, render_case_plot, render_sweep_plot, sweep_figure
 from api.schemas import CaseCreate
 from solver import run_case
@@ -30,7 +31,7 @@ MOBILITY = {"components": ["bearings"], "bearing_method": "mobility"}
 def bearing_case() -> tuple[dict[str, Any], dict[str, Any]]:
     """The series and summary of a case with its bearings (mobility: fast)."""
     result = run_case(CaseCreate.model_validate(case_body(options=MOBILITY)).to_case())
-    return result.export_series(), result.export_summary()
+    return export.series(result), export.summary(result)
 
 
 def _png_size(body: bytes) -> tuple[int, int]:

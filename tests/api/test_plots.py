@@ -14,6 +14,7 @@ import pytest
 from matplotlib.collections import LineCollection
 from matplotlib.image import imread
 
+from api import export
 from api.plots import (
     CASE_PLOTS,
     PNG_DPI,
@@ -61,7 +62,7 @@ CRANK_TEXT = "Crank angle [deg] (one cycle 0-720, firing TDC near 360)"
 
 def _solve(body: dict[str, Any]) -> tuple[dict[str, list[float]], dict[str, Any]]:
     result = run_case(CaseCreate.model_validate(body).to_case())
-    return result.export_series(), result.export_summary()
+    return export.series(result), export.summary(result)
 
 
 @pytest.fixture(scope="module")

@@ -8,15 +8,15 @@ import math
 import pytest
 from pydantic import ValidationError
 
+from api.export import api_field, fields_of
 from api.schemas import (
     BearingsSchema,
     CaseCreate,
     EngineSchema,
     RingsSchema,
     SkirtSchema,
-    _section_loc,
-    api_field,
 )
+from api.schemas.paths import CASE_TABLE
 from solver.bearings import default_bearings
 from solver.params import FuelEnergy, ImepTarget, MeasuredPressure, PeakTarget, SyntheticPressure
 from solver.presets import ENGINES, PAPER_L4, load_preset
@@ -159,23 +159,47 @@ def test_resolved_request_validates_again_to_the_same_id() -> None:
 
 
 @pytest.mark.parametrize(
-    ("field", "loc", "scale"),
+    ("path", "loc", "scale"),
     [
         ("crank_offset", ("crank_offset_mm",), 1e3),
-        ("rod_length", ("engine", "crank_train", "rod_length_mm"), 1e3),
-        ("crank_train.bore", ("engine", "crank_train", "bore_mm"), 1e3),
-        ("masses.piston", ("engine", "masses", "piston_kg"), 1.0),
-        ("combustion.duration_deg", ("operating_point", "combustion", "duration_deg"), 1.0),
-        ("trace.pressure_bar", ("operating_point", "load", "trace", "pressure_bar"), 1.0),
+        ("engine.crank_train.rod_length", ("engine", "crank_train", "rod_length_mm"), 1e3),
+        ("engine.crank_train.bore", ("engine", "crank_train", "bore_mm"), 1e3),
+        ("engine.masses.piston", ("engine", "masses", "piston_kg"), 1.0),
+        (
+            "operating_point.pressure.combustion.duration_deg",
+            ("operating_point", "combustion", "duration_deg"),
+            1.0,
+        ),
+        (
+            "operating_point.pressure.combustion.intake_pressure",
+            ("operating_point", "combustion", "intake_pressure_bar"),
+            1e-5,
+        ),
+        (
+            "operating_point.pressure.pressure",
+            ("operating_point", "load", "trace", "pressure_bar"),
+            1e-5,
+        ),
+        ("operating_point.speed", ("operating_point", "speed_rpm"), 30.0 / math.pi),
         ("options.crank_step_deg", ("options", "crank_step_deg"), 1.0),
-        ("skirt.clearance", ("engine", "skirt", "radial_clearance_um"), 1e6),
-        ("skirt.viscosity", ("engine", "skirt", "viscosity_mPa_s"), 1e3),
+        ("engine.skirt.geometry.clearance", ("engine", "skirt", "radial_clearance_um"), 1e6),
+        ("engine.skirt.lubricant.viscosity", ("engine", "skirt", "viscosity_mPa_s"), 1e3),
+        (
+            "engine.rings.rings[1].lands[0].width",
+            ("engine", "rings", "rings", 1, "lands", 0, "width_mm"),
+            1e3,
+        ),
+        (
+            "engine.bearings.mains[2].clearance",
+            ("engine", "bearings", "mains", 2, "radial_clearance_um"),
+            1e6,
+        ),
     ],
 )
-def test_solver_fields_map_to_api_paths(field: str, loc: tuple[str, ...], scale: float) -> None:
-    got_loc, got_scale = api_field(field)
+def test_solver_paths_map_to_api_paths(path: str, loc: tuple[str, ...], scale: float) -> None:
+    got_loc, field = api_field(path, CASE_TABLE)
     assert got_loc == loc
-    assert got_scale == pytest.approx(scale)
+    assert field.scale == pytest.approx(scale)
 
 
 @pytest.mark.parametrize(
@@ -184,19 +208,19 @@ def test_solver_fields_map_to_api_paths(field: str, loc: tuple[str, ...], scale:
         (
             "rings[1].lands[0].profile.crown_height",
             ("rings", 1, "lands", 0, "crown_height_um"),
-            1e-6,
+            1e6,
         ),
-        ("rings[2].gap_area", ("rings", 2, "end_gap_area_mm2"), 1e-6),
-        ("land_volumes[1]", ("land_volumes_cm3", 1), 1e-6),
+        ("rings[2].gap_area", ("rings", 2, "end_gap_area_mm2"), 1e6),
+        ("land_volumes[1]", ("land_volumes_cm3", 1), 1e6),
         ("kappa", ("kappa",), 1.0),
     ],
 )
 def test_ring_pack_fields_map_to_api_paths(
     field: str, loc: tuple[str | int, ...], scale: float
 ) -> None:
-    got_loc, got_scale = _section_loc(RingsSchema, field)
+    got_loc, api = api_field(field, fields_of(RingsSchema))
     assert got_loc == loc
-    assert got_scale == pytest.approx(scale)
+    assert api.scale == pytest.approx(scale)
 
 
 def test_component_limits_are_in_the_openapi_schema() -> None:

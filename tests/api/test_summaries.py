@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from api import export
 from api.schemas import CaseCreate
 from api.schemas.summary import CaseSummary
 from api.sweeps import bearings_torque, objective_loss
@@ -67,7 +68,7 @@ def _round_trip(summary: dict[str, Any]) -> tuple[str, str]:
     ids=["crank-train", "bearings-on-oil"],
 )
 def test_the_typed_summary_is_the_solvers_to_the_digit(body: dict[str, Any]) -> None:
-    summary = run_case(CaseCreate.model_validate(body).to_case()).export_summary()
+    summary = export.summary(run_case(CaseCreate.model_validate(body).to_case()))
     stored, typed = _round_trip(summary)
     assert typed == stored  # every key, every number, ints stay ints
     model = CaseSummary.model_validate(summary)

@@ -25,6 +25,7 @@ from fastapi import FastAPI
 from sqlalchemy import update
 from sqlmodel import col
 
+from api import export
 from api.jobs import LocalExecutor
 from api.main import create_app
 from api.schemas import CaseCreate
@@ -430,7 +431,7 @@ def brute_force_minimum() -> tuple[float, float]:
         case = CaseCreate.model_validate(
             {**BASE, "operating_point": HIGH_PART, "crank_offset_mm": float(x)}
         )
-        summary = run_case(case.to_case()).export_summary()
+        summary = export.summary(run_case(case.to_case()))
         losses.append(summary["power_loss_W"]["bearings"])
     k = int(np.argmin(losses))
     assert 0 < k < len(xs) - 1, "the brute-force grid must hold the minimum inside"

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 import solver
+from api import export
 from api.schemas import CaseCreate
 from solver.case import run_case
 
@@ -80,8 +81,8 @@ film and the bearings' torque."""
 def outputs(inputs: dict[str, Any]) -> dict[str, Any]:
     """Solve a request body; ``{summary, series}`` in the API's names and units."""
     result = run_case(CaseCreate.model_validate(inputs).to_case())
-    summary = result.export_summary()
-    series = result.export_series(["crank_deg", *SERIES])
+    summary = export.summary(result)
+    series = export.series(result, ["crank_deg", *SERIES])
     return {"summary": summary, "series": series}
 
 

@@ -39,6 +39,7 @@ from solver.bearings import (
 )
 from solver.case import crank_train_state as run_crank_train
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.extras import BearingsExtras
 from solver.lubrication import journal as jb
 from solver.params import InputError, Options
 from solver.presets import PAPER_L4
@@ -296,19 +297,19 @@ def test_the_component_result_follows_the_contract(paper_state):
         assert res.series[key].shape == (720,), key
         assert np.all(np.isfinite(res.series[key])), key
     names = ["conrod", *[f"main{j}" for j in range(1, 6)]]
-    assert list(res.extras["bearings"]) == names
+    assert isinstance(res.extras, BearingsExtras)
+    assert list(res.extras.bearings) == names
     for name in names:
-        got = res.extras["bearings"][name]
-        assert set(got) == {"min_film_um", "mean_friction_torque_Nm", "mean_power_W"}
-        assert 0.1 < got["min_film_um"] < 20.0
-        assert got["mean_friction_torque_Nm"] > 0.0
-        assert got["mean_power_W"] > 0.0
+        got = res.extras.bearings[name]
+        assert 0.1e-6 < got.least_film < 20e-6
+        assert got.mean_friction_torque > 0.0
+        assert got.mean_power > 0.0
     # the series sum the crankshaft system: one con-rod bearing plus every main
-    total = sum(res.extras["bearings"][n]["mean_power_W"] for n in names)
+    total = sum(res.extras.bearings[n].mean_power for n in names)
     assert np.mean(res.series["bearings_power"]) == pytest.approx(total, rel=1e-12)
     # the power loss is one cylinder's share: its con-rod bearing and 1/4 of the mains
-    mains = total - res.extras["bearings"]["conrod"]["mean_power_W"]
-    share = res.extras["bearings"]["conrod"]["mean_power_W"] + mains / 4
+    mains = total - res.extras.bearings["conrod"].mean_power
+    share = res.extras.bearings["conrod"].mean_power + mains / 4
     assert res.power_loss == pytest.approx(share, rel=1e-12)
     assert res.friction_work == pytest.approx(res.power_loss * paper_state.cycle_time)
     torque = res.series["conrod_friction_torque"] + sum(
@@ -371,11 +372,10 @@ def test_the_mains_attitude_and_peak_pressure_are_exported_and_physical(paper_st
     mains = paper_state.mains
     for j in range(1, 6):
         att, pmax = res.series[f"main{j}_attitude"], res.series[f"main{j}_max_pressure"]
-        assert SERIES[f"main{j}_attitude"].export_name == f"main{j}_attitude_deg"
-        assert SERIES[f"main{j}_max_pressure"].export_name == f"main{j}_max_pressure_MPa"
-        assert SERIES[f"main{j}_max_pressure"].scale == 1e-6
+        assert SERIES[f"main{j}_attitude"].si_unit == "rad"
+        assert SERIES[f"main{j}_max_pressure"].si_unit == "Pa"
         assert att.shape == pmax.shape == (720,)
-        deg = att * SERIES[f"main{j}_attitude"].scale
+        deg = np.degrees(att)
         assert np.all((deg > -180.0) & (deg <= 180.0))
         assert np.ptp(deg) > 10.0  # the journal moves round under the turning load
         assert np.all(pmax > 0.0)
@@ -390,10 +390,11 @@ def test_the_mains_attitude_and_peak_pressure_are_exported_and_physical(paper_st
 @pytest.mark.parametrize("numerics", [MOBILITY, FD], ids=["mobility", "fd"])
 def test_the_summary_carries_the_mean_friction_torque_of_the_crankshaft(paper_state, numerics):
     res = solve_bearings(paper_state, numerics=numerics)
-    mean = res.extras["bearings_mean_friction_torque_Nm"]
+    assert isinstance(res.extras, BearingsExtras)
+    mean = res.extras.mean_friction_torque
     assert isinstance(mean, float)
     assert mean == pytest.approx(float(np.mean(res.series["bearings_friction_torque"])), rel=1e-12)
     # the series is one con-rod bearing plus every main: so is its mean
-    per_bearing = sum(b["mean_friction_torque_Nm"] for b in res.extras["bearings"].values())
+    per_bearing = sum(b.mean_friction_torque for b in res.extras.bearings.values())
     assert mean == pytest.approx(per_bearing, rel=1e-12)
     assert 0.5 < mean < 5.0  # N m: six bearings of 0.19-0.27 N m each (README)

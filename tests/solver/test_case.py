@@ -6,9 +6,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from api import export
+from api.export import EXPORT_NAMES
 from solver.case import run_case
 from solver.params import Options
-from solver.result import EXPORT_NAMES
 from tests.solver.conftest import full_load_case
 
 API_SERIES = [
@@ -29,7 +30,7 @@ API_SERIES = [
 
 def test_a_result_exports_the_api_series_over_one_cycle():
     r = run_case(full_load_case(12.0))
-    out = r.export_series()
+    out = export.series(r)
     for name in API_SERIES:
         assert name in out
         assert len(out[name]) == 720
@@ -42,7 +43,7 @@ def test_a_result_exports_the_api_series_over_one_cycle():
 
 
 def test_the_summary_reports_the_geometry_used():
-    s = run_case(full_load_case(25.0)).export_summary()
+    s = export.summary(run_case(full_load_case(25.0)))
     g = s["geometry"]
     assert g["stroke_mm"] == pytest.approx(83.5, rel=1e-9)
     assert g["displacement_cc"] == pytest.approx(math.pi / 4 * 7.55**2 * 8.35, rel=1e-9)
@@ -62,15 +63,15 @@ def test_unbuilt_components_are_absent_not_zero():
     from dataclasses import replace
 
     r = run_case(replace(case, options=Options(components=("valvetrain",))))  # type: ignore[arg-type]
-    s = r.export_summary()
+    s = export.summary(r)
     assert s["components_unavailable"] == ["valvetrain"]
     assert "skirt" not in s.get("power_loss_W", {})
-    assert not any(k.startswith("skirt") for k in r.export_series())
+    assert not any(k.startswith("skirt") for k in export.series(r))
 
 
 def test_a_finer_step_converges_on_the_same_peaks():
-    coarse = run_case(full_load_case(12.0, step_deg=1.0)).export_summary()["bearings"]["conrod"]
-    fine = run_case(full_load_case(12.0, step_deg=0.25)).export_summary()["bearings"]["conrod"]
+    coarse = export.summary(run_case(full_load_case(12.0, step_deg=1.0)))["bearings"]["conrod"]
+    fine = export.summary(run_case(full_load_case(12.0, step_deg=0.25)))["bearings"]["conrod"]
     assert fine["max_load_kN"] == pytest.approx(coarse["max_load_kN"], rel=2e-3)
     assert fine["mean_load_kN"] == pytest.approx(coarse["mean_load_kN"], rel=2e-3)
 
@@ -119,7 +120,7 @@ def test_the_convergence_summary_takes_the_worst_component():
 
     case = full_load_case(0.0, step_deg=2.0)
     s = run_case(replace(case, options=Options(crank_step_deg=2.0, components=("rings",))))
-    conv = s.export_summary()["convergence"]
+    conv = export.summary(s)["convergence"]
     assert conv["cycles"] == int(conv["rings"]["cycles"]) >= 1
     assert conv["residual"] == conv["rings"]["residual"]
 

@@ -143,7 +143,7 @@ def test_the_step_must_divide_the_firing_interval(engine):
     case = full_load_case(0.0)
     with pytest.raises(InputError) as err:
         run_case(replace(case, options=Options(crank_step_deg=0.7)))
-    assert err.value.field == "options.crank_step_deg"
+    assert err.value.path == "options.crank_step_deg"
 
 
 def test_a_motored_engine_still_loads_its_bearings_by_inertia(engine):

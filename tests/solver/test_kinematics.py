@@ -138,18 +138,20 @@ def test_the_offset_limit_is_where_the_big_end_meets_the_liner(train):
     crank_geometry(train, -0.999 * limit)
     with pytest.raises(InputError) as err:
         crank_geometry(train, 1.001 * limit)
-    assert err.value.field == "crank_offset"
+    assert err.value.path == "crank_offset"
+    assert err.value.bounds == (limit,)  # SI, the unit beside it
+    assert err.value.unit == "m"
     assert "liner" in str(err.value)
 
 
 def test_a_rod_shorter_than_the_crank_is_refused(train):
     with pytest.raises(InputError) as err:
         crank_geometry(replace(train, rod_length=0.040), 0.0)
-    assert err.value.field == "rod_length"
+    assert err.value.path == "engine.crank_train.rod_length"
 
 
 def test_a_lever_reaching_the_rod_length_is_refused(train):
     short = replace(train, rod_length=0.060, keep_displacement=False, liner_bottom_height=1.0)
     with pytest.raises(InputError) as err:
         crank_geometry(short, 0.020)
-    assert err.value.field == "crank_offset"
+    assert err.value.path == "crank_offset"

@@ -9,6 +9,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from api import export
 from solver.bearings import (
     MIXING,
     PAPER_L4_BEARINGS,
@@ -21,6 +22,7 @@ from solver.bearings import (
     solve_bearings,
 )
 from solver.case import crank_train_state, run_case
+from solver.extras import BearingOil, FilmOil, FixedViscosity
 from solver.lubrication import oil as lube
 from solver.mobility import mobility_orbit_oil
 from solver.params import Case, OilEffects, OperatingPoint, Options
@@ -111,17 +113,17 @@ def test_the_skirt_on_an_oil_at_one_temperature_without_thinning_is_todays_visco
     )
     np.testing.assert_allclose(b.series["skirt_friction"], a.series["skirt_friction"],
                                rtol=1e-9, atol=1e-9)  # fmt: skip
-    used = b.export_summary()["oil"]["skirt"]
+    used = export.summary(b)["oil"]["skirt"]
     assert used["source"] == "oil"
     assert used["effective_viscosity_mPa_s"] == pytest.approx(6.8, rel=1e-9)
-    assert a.export_summary()["oil"]["skirt"]["source"] == "fixed"
+    assert export.summary(a)["oil"]["skirt"]["source"] == "fixed"
 
 
 def test_a_case_without_an_oil_reports_its_fixed_viscosities():
     case = Case(PAPER_L4, _op(), 0.012,
                 Options(crank_step_deg=5.0, components=("rings", "bearings"),
                         bearing_method="mobility"))  # fmt: skip
-    s = run_case(case).export_summary()
+    s = export.summary(run_case(case))
     oil = s["oil"]
     assert oil["rings"] == {"source": "fixed", "viscosity_mPa_s": pytest.approx(6.0),
                             "effective_viscosity_mPa_s": pytest.approx(6.0)}  # fmt: skip
@@ -236,10 +238,10 @@ def test_a_fixed_bearing_beside_the_oil_keeps_todays_model(state):
     mixed = solve_bearings(state, params, MOBILITY, G5W30, 363.15)
     fixed = solve_bearings(state, PAPER_L4_BEARINGS, MOBILITY)
     np.testing.assert_array_equal(mixed.series["conrod_min_film"], fixed.series["conrod_min_film"])
-    oil = mixed.extras["oil"]["bearings"]
-    assert oil["conrod"]["source"] == "fixed"
-    assert oil["main1"]["source"] == "oil"
-    assert oil["main1"]["effective_temperature_C"] > 90.0
+    oil = mixed.extras.oil
+    assert isinstance(oil["conrod"], FixedViscosity)
+    assert isinstance(oil["main1"], BearingOil)
+    assert oil["main1"].effective_temperature > 90.0 + C0
 
 
 # --------------------------------------------------------------------------- #
@@ -265,18 +267,17 @@ def test_the_rings_thin_their_oil_and_report_it(state):
     thin = ring_viscosity(state, G5W30, temps)
     r_newt = solve_rings(state, pack, viscosity=newt, temperatures=ring_temperatures(state, temps))
     r_thin = solve_rings(state, pack, viscosity=thin, temperatures=ring_temperatures(state, temps))
-    o = r_thin.extras["oil"]["rings"]
-    assert o["source"] == "oil"
-    assert o["shear_thinning"] is True
-    assert o["liner_temperature_C"]["max"] == pytest.approx(130.0, abs=0.1)
-    lo, hi = o["low_shear_viscosity_mPa_s"]["min"], o["low_shear_viscosity_mPa_s"]["max"]
-    assert o["effective_viscosity_mPa_s"] < hi
+    o = r_thin.extras.oil
+    assert isinstance(o, FilmOil)
+    assert o.shear_thinning is True
+    assert o.liner_temperature is not None
+    assert o.liner_temperature.max == pytest.approx(130.0 + C0, abs=0.1)
+    lo, hi = o.low_shear_viscosity.min, o.low_shear_viscosity.max
+    assert o.effective_viscosity < hi
     assert lo < hi
     # thinner oil in the films: less hydrodynamic shear, thinner least films
     assert np.min(r_thin.series["ring1_min_film"]) < np.min(r_newt.series["ring1_min_film"])
-    assert (
-        r_newt.extras["oil"]["rings"]["effective_viscosity_mPa_s"] > o["effective_viscosity_mPa_s"]
-    )
+    assert r_newt.extras.oil.effective_viscosity > o.effective_viscosity
 
 
 def test_the_skirt_reads_the_liner_under_it_at_each_step_and_thins_at_each_face():
@@ -329,7 +330,7 @@ def test_the_engines_friction_falls_as_the_oil_warms_and_the_rings_say_why_not_t
         case = Case(engine, _op(temps), 0.012,
                     Options(crank_step_deg=2.0, bearing_method="mobility"))  # fmt: skip
         out[t_oil] = run_case(case)
-    cold, warm = (out[t].export_summary()["power_loss_W"] for t in (40.0, 90.0))
+    cold, warm = (export.summary(out[t])["power_loss_W"] for t in (40.0, 90.0))
     assert warm["bearings"] < cold["bearings"]
     assert warm["total"] < cold["total"]
     # the rings: shear (hydrodynamic) down, asperity contact up as the oil warms

@@ -126,10 +126,10 @@ def test_a_trace_with_both_ends_given_must_be_periodic(train):
 @pytest.mark.parametrize(
     ("deg", "p", "field"),
     [
-        ([0, 10, 5, *range(20, 720, 10)], None, "trace.crank_deg"),
-        (list(range(0, 720, 10)), -1.0, "trace.pressure_bar"),
-        (list(range(0, 400, 10)), None, "trace.crank_deg"),
-        ([0, 10, 20], None, "trace.crank_deg"),
+        ([0, 10, 5, *range(20, 720, 10)], None, "operating_point.pressure.crank_deg"),
+        (list(range(0, 720, 10)), -1.0, "operating_point.pressure.pressure"),
+        (list(range(0, 400, 10)), None, "operating_point.pressure.crank_deg"),
+        ([0, 10, 20], None, "operating_point.pressure.crank_deg"),
     ],
 )
 def test_bad_traces_are_refused_naming_the_field(train, deg, p, field):
@@ -137,4 +137,4 @@ def test_bad_traces_are_refused_naming_the_field(train, deg, p, field):
     pressures = [2e5 if p is None else p * 1e5] * len(deg)
     with pytest.raises(InputError) as err:
         cylinder_pressure(MeasuredPressure(tuple(map(float, deg)), tuple(pressures)), geom, THETA)
-    assert err.value.field == field
+    assert err.value.path == field

@@ -18,6 +18,7 @@ from scipy.optimize import brentq
 
 from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.extras import FixedViscosity, RingsExtras
 from solver.params import Case, InputError
 from solver.presets import PAPER_L4
 from solver.result import SERIES
@@ -254,15 +255,15 @@ def with_gaps(scale: float):
 def test_with_zero_gap_area_no_gas_flows(state):
     r = solve_rings(state, with_gaps(0.0))
     assert np.all(r.series["blowby"] == 0.0)
-    assert r.extras["blowby_l_min"] == 0.0
+    assert r.extras.blowby_volume_flow == 0.0
     # the lands keep the crankcase pressure they start from
     assert r.series["land1_pressure"] == pytest.approx(state.crankcase_pressure, rel=1e-12)
 
 
 def test_blowby_rises_with_the_gap_area(state):
-    flows = [solve_rings(state, with_gaps(s)).extras["blowby_l_min"] for s in (0.5, 1.0, 2.0)]
+    flows = [solve_rings(state, with_gaps(s)).extras.blowby_volume_flow for s in (0.5, 1.0, 2.0)]
     assert 0.0 < flows[0] < flows[1] < flows[2]
-    assert 0.5 < flows[1] < 10.0  # l/min per cylinder: a new gasoline engine's order
+    assert 0.5 < flows[1] * 60e3 < 10.0  # l/min per cylinder: a new gasoline engine's order
 
 
 def test_the_inter_ring_pressures_lie_between_cylinder_and_crankcase(state, base):
@@ -333,12 +334,9 @@ def test_the_component_result_follows_the_contract(state):
         assert r.series[key].shape == (720,)
     assert r.power_loss == pytest.approx(np.mean(r.series["rings_power"]))
     assert r.friction_work == pytest.approx(r.power_loss * state.cycle_time)
-    assert set(r.extras) == {"blowby_l_min", "oil"}
-    assert r.extras["oil"]["rings"] == {
-        "source": "fixed",
-        "viscosity_mPa_s": pytest.approx(6.0),
-        "effective_viscosity_mPa_s": pytest.approx(6.0),
-    }
+    assert isinstance(r.extras, RingsExtras)
+    assert r.extras.blowby_volume_flow > 0.0
+    assert r.extras.oil == FixedViscosity(pytest.approx(6e-3))
     assert {"cycles", "residual"} <= set(r.convergence)
     assert all(isinstance(v, float) for v in r.convergence.values())
 
@@ -373,8 +371,8 @@ def test_the_contact_force_and_share_are_exported_and_physical(state):
     r = solve_rings(state)
     for i in (1, 2, 3):
         force, share = r.series[f"ring{i}_contact_force"], r.series[f"ring{i}_contact_share"]
-        assert SERIES[f"ring{i}_contact_force"].export_name == f"ring{i}_contact_force_N"
-        assert SERIES[f"ring{i}_contact_share"].export_name == f"ring{i}_contact_share"
+        assert SERIES[f"ring{i}_contact_force"].si_unit == "N"
+        assert SERIES[f"ring{i}_contact_share"].si_unit == "-"
         assert force.shape == share.shape == (720,)
         assert np.all(force >= 0.0)
         assert np.all((share >= 0.0) & (share <= 1.0))

@@ -28,6 +28,7 @@ import pytest
 
 from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
+from solver.extras import FixedViscosity
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
 from solver.params import Case, InputError, OperatingPoint, Options
@@ -297,7 +298,7 @@ def test_a_cycle_returns_every_skirt_series_in_si():
     )
     # the skirt stays within its clearance plus the barrel (micrometres)
     assert np.max(np.abs(s["skirt_e_top"])) < 3 * C
-    assert r.extras["slap_energy_J"] > 0.0
+    assert r.extras.slap_energy > 0.0
 
 
 def test_friction_work_is_the_integral_of_a_power_that_is_never_negative():
@@ -364,7 +365,7 @@ def test_the_adapter_reads_the_engine_skirt_or_the_default():
     state = crank_state(2000, "full", 0.0, 5.0)
     r = skirt_component(state, SimpleNamespace(engine=PAPER_L4))
     assert r.power_loss == pytest.approx(solve_skirt(state).power_loss, rel=1e-12)
-    assert r.extras["oil"]["skirt"]["source"] == "fixed"
+    assert r.extras.oil == FixedViscosity(PAPER_L4_SKIRT.lubricant.viscosity)
     engine = replace(PAPER_L4, skirt=with_changes(PAPER_L4_SKIRT, viscosity=3.4e-3))
     thin = skirt_component(state, SimpleNamespace(engine=engine))
     assert thin.power_loss < r.power_loss

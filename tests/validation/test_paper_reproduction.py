@@ -23,6 +23,7 @@ import math
 
 import pytest
 
+from api import export
 from solver.case import run_case
 from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
@@ -44,7 +45,7 @@ def losses() -> dict[tuple[float, str, float], dict[str, float]]:
         op = OperatingPoint(rpm * math.pi / 30.0, load_preset(load, rpm))
         for offset in OFFSETS_MM:
             result = run_case(Case(PAPER_L4, op, offset * 1e-3, OPTIONS))
-            out[(rpm, load, offset)] = result.export_summary()["power_loss_W"]
+            out[(rpm, load, offset)] = export.summary(result)["power_loss_W"]
     return out
 
 

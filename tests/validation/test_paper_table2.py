@@ -11,6 +11,7 @@ tolerances of the fit and of an unknown-input prediction, not of the table.
 
 import pytest
 
+from api import export
 from solver.case import run_case
 from solver.paper import TABLE2
 from tests.solver.conftest import full_load_case
@@ -19,7 +20,7 @@ NAMES = ("conrod", "main1", "main2", "main3")
 
 
 def loads(offset_mm):
-    bearings = run_case(full_load_case(offset_mm)).export_summary()["bearings"]
+    bearings = export.summary(run_case(full_load_case(offset_mm)))["bearings"]
     return {n: (bearings[n]["max_load_kN"], bearings[n]["mean_load_kN"]) for n in NAMES}
 
 
