@@ -49,7 +49,7 @@ def pressure_at(load: str, rpm: float, offset_mm: float):
         return trace
     geom = crank_geometry(PAPER_L4.crank_train, 0.0)
     theta = np.radians(np.arange(0.0, 720.0, STEP_DEG))
-    imep = cylinder_pressure(trace, geom, theta).info["imep_bar"] * 1e5
+    imep = cylinder_pressure(trace, geom, theta).info["imep"]
     return replace(trace, target=ImepTarget(imep))
 
 

@@ -163,10 +163,8 @@ class Bearing:
             raise InputError(
                 "clearance",
                 self.clearance,
-                "< 0.01 D = {}",
+                f"< 0.01 D = {0.01 * self.diameter}",
                 "the thin-film Reynolds equation needs c << R",
-                bounds=(0.01 * self.diameter,),
-                unit="m",
             )
         if not 0.05 <= self.width / self.diameter <= 2.0:
             raise InputError("width", self.width, f"0.05 D .. 2 D (D = {self.diameter})")

@@ -25,7 +25,7 @@ def _sweep(**extra) -> SweepCreate:
 
 
 def _imep(case) -> float:
-    return run_case(case.to_case()).pressure_info["imep_bar"]
+    return run_case(case.to_case()).pressure_info["imep"] * 1e-5  # [Pa] -> bar
 
 
 def test_a_full_load_cell_holds_the_imep_of_its_zero_offset():
