@@ -492,6 +492,9 @@ CASE_FIELDS: dict[str, ApiField] = {
     # the solver sorts the points by temperature: the index may not be the request's
     "engine.oil.points[].temperature": ApiField((*_OIL, "points"), 1.0, -CELSIUS, "C"),
     "engine.oil.points[].kinematic_viscosity": ApiField((*_OIL, "points"), 1e6, 0.0, "mm^2/s"),
+    # a figure of every point: the list of their temperatures or their viscosities
+    "engine.oil.points.temperature": ApiField((*_OIL, "points"), 1.0, -CELSIUS, "C"),
+    "engine.oil.points.kinematic_viscosity": ApiField((*_OIL, "points"), 1e6, 0.0, "mm^2/s"),
     "engine.oil.density": _field(*_OIL, "density_kg_m3"),
     "engine.oil.hths": _field(*_OIL, "hths_mPa_s", scale=1e3),
     "engine.oil.pressure_viscosity": _field(*_OIL, "pressure_viscosity_1_GPa", scale=1e9),

@@ -184,7 +184,11 @@ def vogel_fit(points: tuple[tuple[float, float], ...]) -> tuple[float, float, fl
     (t1, n1), (t2, n2), (t3, n3) = pts
     y1, y2, y3 = math.log(n1), math.log(n2), math.log(n3)
     if not (y1 > y2 > y3):
-        raise InputError("oil.points", [n for _, n in pts], "viscosities falling with temperature")
+        raise InputError(
+            "oil.points.kinematic_viscosity",
+            [n for _, n in pts],
+            "viscosities falling with temperature",
+        )
     r = (y1 - y2) / (y2 - y3)
     den = (t2 - t1) - r * (t3 - t2)
     if den == 0.0:
@@ -192,10 +196,10 @@ def vogel_fit(points: tuple[tuple[float, float], ...]) -> tuple[float, float, fl
     c = ((t2 - t1) * t3 - r * (t3 - t2) * t1) / den
     if not c < t1:
         raise InputError(
-            "oil.points",
-            [n for _, n in pts],
-            "a Vogel law with its pole below {}",
-            f"these points put it at {c:.2f} K",
+            "oil.points.temperature",
+            c,
+            "< {}, the coldest point",
+            "the pole of the Vogel law through these points, where the viscosity is infinite",
             bounds=(t1,),
             unit="K",
         )
@@ -265,10 +269,12 @@ class Oil:
                     unit="m^2/s",
                 )
         if any(pts[k + 1][0] - pts[k][0] < 1.0 for k in range(len(pts) - 1)):
-            raise InputError("oil.points", [t for t, _ in pts], "temperatures 1 K apart or more")
+            raise InputError("oil.points.temperature", [t for t, _ in pts], "1 K apart or more")
         if not all(pts[k + 1][1] < pts[k][1] for k in range(len(pts) - 1)):
             raise InputError(
-                "oil.points", [n for _, n in pts], "viscosities falling with temperature"
+                "oil.points.kinematic_viscosity",
+                [n for _, n in pts],
+                "viscosities falling with temperature",
             )
         if not (math.isfinite(self.density) and 500.0 < self.density < 1500.0):
             raise InputError(
@@ -297,7 +303,7 @@ class Oil:
                 raise InputError(
                     "oil.hths",
                     h,
-                    f"> 0.3 of the low-shear viscosity at {HTHS_TEMPERATURE:g} K, {{}}",
+                    "> 0.3 of the low-shear viscosity at the HTHS temperature, {}",
                     "a second plateau below that makes the Cross law negative",
                     bounds=(0.3 * eta0,),
                     unit="Pa s",

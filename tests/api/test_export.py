@@ -11,10 +11,11 @@ from typing import Any
 
 import numpy as np
 import pytest
+from pydantic import ValidationError
 
 from api import export
 from api.export import CASE_FIELDS, STEADY_FIELDS, api_error, fields_of, section_error
-from api.schemas import RingsSchema, SkirtSchema
+from api.schemas import OilSchema, RingsSchema, SkirtSchema
 from api.schemas.paths import CASE_TABLE, describe_input_error
 from solver import extras as sx
 from solver.errors import InputError
@@ -285,3 +286,23 @@ def test_components_return_typed_si_extras() -> None:
     for cls in (sx.SkirtExtras, sx.RingsExtras, sx.BearingsExtras):
         names = [f.name for f in dataclasses.fields(cls)]
         assert not [n for n in names if n.endswith(_API_SUFFIXES)], (cls, names)
+
+
+def test_an_oil_points_error_reads_in_the_points_units() -> None:
+    points = [
+        {"temperature_C": 40, "kinematic_viscosity_mm2_s": 10},
+        {"temperature_C": 100, "kinematic_viscosity_mm2_s": 64},
+    ]
+    with pytest.raises(ValidationError) as err:
+        OilSchema.model_validate({"points": points, "density_kg_m3": 860})
+    (line,) = err.value.errors()
+    assert line["loc"] == ("points",)
+    assert line["input"] == [10.0, 64.0]  # mm^2/s, as sent (the solver has m^2/s)
+    pole = [  # a Vogel law through these has its pole at 341 C, above every point
+        {"temperature_C": t, "kinematic_viscosity_mm2_s": nu}
+        for t, nu in ((40, 64.0), (100, 10.6), (150, 1.0))
+    ]
+    with pytest.raises(ValidationError) as err:
+        OilSchema.model_validate({"points": pole, "density_kg_m3": 860})
+    (line,) = err.value.errors()
+    assert "(< 40 C, the coldest point)" in line["msg"]
