@@ -3,8 +3,10 @@
 Workers never open the database. They report "started" and progress through the
 events queue the pool initializer hands them; the API process writes those and
 the result. Every failure comes back as a :class:`SolveError` carrying text only
-(solver ``InputError`` messages verbatim), so it always crosses the process
-boundary intact.
+(a solver ``InputError`` as the 422 would say it: the request's field, value and
+limit in its units, :mod:`api.export`), so it always crosses the process boundary
+intact. The result is exported here too (:func:`api.export.summary` and
+:func:`api.export.series`): the solver's SI in the API's names and units.
 """
 
 from __future__ import annotations
