@@ -252,10 +252,6 @@ class OperatingPoint:
     """Oil feed and liner temperatures (:class:`solver.lubrication.oil.Temperatures`),
     read by the contacts that take the engine's oil; None: its defaults."""
 
-    @property
-    def speed_rpm(self) -> float:
-        return self.speed * 30.0 / math.pi
-
 
 BearingMethod = Literal["fd", "mobility"]
 
