@@ -3,8 +3,10 @@
 Workers never open the database. They report "started" and progress through the
 events queue the pool initializer hands them; the API process writes those and
 the result. Every failure comes back as a :class:`SolveError` carrying text only
-(solver ``InputError`` messages verbatim), so it always crosses the process
-boundary intact.
+(a solver ``InputError`` as the 422 would say it: the request's field, value and
+limit in its units, :mod:`api.export`), so it always crosses the process boundary
+intact. The result is exported here too (:func:`api.export.summary` and
+:func:`api.export.series`): the solver's SI in the API's names and units.
 """
 
 from __future__ import annotations
@@ -17,7 +19,9 @@ from collections.abc import Callable
 from typing import Any, NamedTuple, Protocol
 
 import solver
+from api import export
 from api.schemas.case import CaseCreate
+from api.schemas.paths import describe_input_error
 from api.schemas.units import DEFAULT_ENGINE
 from solver import InputError, run_case
 
@@ -51,7 +55,7 @@ class EventSink(Protocol):
 def solve(request: dict[str, Any], progress: Progress | None = None) -> SolveOutput:
     """Validate the request with the API's schema, run the case, export it."""
     result = run_case(CaseCreate.model_validate(request).to_case(), progress)
-    return result.export_summary(), result.export_series()
+    return export.summary(result), export.series(result)
 
 
 WARM_REQUEST: dict[str, Any] = {
@@ -137,8 +141,8 @@ def run(
             return fn(request, lambda fraction: _emit("progress", job_id, attempt, fraction))
     except (_Timeout, solver.TimeLimitExceeded):
         raise SolveError(f"timed out after {limit:g} s") from None
-    except InputError as exc:
-        raise SolveError(str(exc)) from None
+    except InputError as exc:  # in the API's names and units, as a 422 would say it
+        raise SolveError(describe_input_error(exc)[1]) from None
     except Exception as exc:
         raise SolveError(f"{type(exc).__name__}: {exc}") from None
     finally:
