@@ -21,12 +21,12 @@ import time
 
 import numpy as np
 
-from solver.blowby import solve_labyrinth
 from solver.case import crank_train_state
 from solver.components import CrankTrainState
 from solver.params import Case, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.rings import PAPER_L4_RINGS, ring_film, solve_ring_pack, solve_rings, warm
+from solver.rings.blowby import solve_labyrinth
 
 
 def state(step_deg: float = 1.0) -> CrankTrainState:

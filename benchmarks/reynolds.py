@@ -38,7 +38,7 @@ import time
 
 import numpy as np
 
-from solver.lubrication import journal as jb
+from solver.bearings import journal as jb
 from solver.lubrication import reynolds as rey
 from solver.lubrication.kernels import warm as warm_kernels
 

@@ -22,10 +22,10 @@ import numpy as np
 
 from solver import paper
 from solver.case import crank_train_state
-from solver.kinematics import crank_geometry
+from solver.crank_train.kinematics import crank_geometry
+from solver.crank_train.pressure import cylinder_pressure
 from solver.params import Case, ImepTarget, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
-from solver.pressure import cylinder_pressure
 from solver.skirt import (
     PAPER_L4_SKIRT,
     SkirtNumerics,

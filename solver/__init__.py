@@ -7,16 +7,16 @@ Module map
 params      frozen SI inputs: engine, operating point, case, options
 presets     the built-in engine ``paper-l4-1.5``, the load presets, the defaults table
 paper       the paper's published Tables 2 and 3, which the validation holds us against
-kinematics  piston and rod kinematics with crank and pin offset, dead centres, feasibility
-pressure    cylinder pressure: measured trace (periodic spline) or single-zone Wiebe model
-dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
+crank_train kinematics, cylinder pressure, gas and inertia forces, bearing loads
 components  the contract between the crank train and the lubricated components; the
             cooperative time limit of a solve (``time_limit``, ``TimeLimitExceeded``)
 errors      the solver's errors, one hierarchy: InputError, ConvergenceError, ...
 skirt       piston skirt: secondary motion in mixed lubrication, slap
-rings       ring pack: per-ring 1-D films, radial balance, friction (with blowby: the labyrinth)
-bearings    con-rod and main bearings: FD orbits (with mobility: Booker's method, its maps)
-lubrication Reynolds solvers, cavitation, flow factors, asperity contact, steady journal
+rings       ring pack: per-ring 1-D films, radial balance, friction, the blow-by labyrinth
+bearings    con-rod and main bearings: FD orbits, Booker's mobility method and its maps,
+            the steady journal bearing
+lubrication what the films share: Reynolds solvers, cavitation, flow factors, asperity
+            contact, the oil, the generic kernels
 result      named series with units and their export, the summary
 case        ``run_case``: the one entry point the workers call
 """

@@ -18,11 +18,11 @@ import numpy as np
 
 from solver.bearings import bearings_component
 from solver.components import ComponentResult, CrankTrainState, check_time
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
+from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.crank_train.pressure import PressureTrace, cylinder_pressure
 from solver.lubrication import oil as lube
 from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError
-from solver.pressure import PressureTrace, cylinder_pressure
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import rings_component
 from solver.skirt import skirt_component
@@ -254,7 +254,7 @@ def warm(progress: WarmProgress | None = None) -> float:
         # the same on the engine's oil: its kernels, and its mobility maps tabulated (or
         # loaded) for the bearings' widths
         run_case(Case(oil_engine(PAPER_L4, lube.grade("5W-30")), op, 0.0, warm_options))
-        from solver.lubrication.journal import JournalBearing, steady_journal
+        from solver.bearings.journal import JournalBearing, steady_journal
 
         steady_journal(JournalBearing(0.05, 0.018, 25e-6, 0.01), 300.0, eccentricity_ratio=0.5)
 

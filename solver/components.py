@@ -26,12 +26,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from solver.dynamics import CylinderForces, MainBearingLoads
+from solver.crank_train.dynamics import CylinderForces, MainBearingLoads
+from solver.crank_train.kinematics import CrankGeometry, Kinematics
 
 # re-exported: the components raise them from here (solver.errors holds the hierarchy)
 from solver.errors import ConvergenceError as ConvergenceError
 from solver.errors import TimeLimitExceeded
-from solver.kinematics import CrankGeometry, Kinematics
 from solver.params import Engine
 
 

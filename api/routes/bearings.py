@@ -14,7 +14,7 @@ from api.problems import problem
 from api.routes import ManagerDep, SettingsDep, problem_responses
 from api.schemas.steady import SteadyBearingPublic, SteadyBearingRequest
 from solver import InputError
-from solver.lubrication.journal import JournalBearing, JournalSettings, steady_journal
+from solver.bearings.journal import JournalBearing, JournalSettings, steady_journal
 
 router = APIRouter(prefix="/v1/bearings", tags=["bearings"])
 

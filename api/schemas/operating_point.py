@@ -20,6 +20,7 @@ from pydantic_core import PydanticCustomError
 from api.schemas.paths import input_validation_error
 from api.schemas.units import SI, _clean, _example, _si_of, _validation_error
 from api.traces import convention_mistake
+from solver.crank_train.pressure import measured_spline
 from solver.lubrication import oil as lube
 from solver.params import (
     Combustion,
@@ -33,7 +34,6 @@ from solver.params import (
     SyntheticPressure,
 )
 from solver.presets import LOAD_PRESETS, load_preset
-from solver.pressure import measured_spline
 
 MAX_TRACE_POINTS = 20_000
 

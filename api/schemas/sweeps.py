@@ -31,9 +31,9 @@ from api.schemas.responses import CaseStatus
 from api.schemas.summary import Fmep, PowerLoss
 from api.schemas.units import DEFAULT_ENGINE
 from solver.case import crank_angles
-from solver.kinematics import crank_geometry
+from solver.crank_train.kinematics import crank_geometry
+from solver.crank_train.pressure import cylinder_pressure
 from solver.params import ImepTarget, InputError, SyntheticPressure
-from solver.pressure import cylinder_pressure
 
 MAX_SWEEP_CELLS = 400
 """Cases in one sweep: the paper's grid is 56; 400 keeps a sweep under the queue limit."""
@@ -224,7 +224,7 @@ class SweepBase(BaseModel):
 
     def check_offset(self, loc: tuple[str | int, ...], crank_offset_mm: float) -> None:
         """422 at ``loc`` unless the crank turns and the big end clears the liner there
-        (``solver.kinematics.max_crank_offset``)."""
+        (``solver.crank_train.kinematics.max_crank_offset``)."""
         try:
             crank_geometry(self.engine.crank_train.to_solver(), crank_offset_mm * 1e-3)
         except InputError as exc:

@@ -8,7 +8,6 @@ kernels     every ``@njit`` kernel (tridiagonal, active-set LCP, mass-conserving
             beside its plain numpy reference
 reynolds    1-D/2-D finite-volume average Reynolds solvers, cavitation (Reynolds, JFO),
             superposition on a fixed cavitated set, load, moment, friction and flow integrals
-journal     the steady finite journal bearing: load, attitude, Sommerfeld, friction, side flow
 roughness   Patir-Cheng flow factors and Greenwood-Tripp asperity contact
 oil         the engine oil: grades, Walther/Vogel temperature laws, density, HTHS-anchored
             Cross shear thinning, Barus piezoviscosity, the liner's temperature profile

@@ -796,7 +796,7 @@ def warm() -> None:
 #
 # The Cross law of solver.lubrication.oil.cross at one point, for the films' kernels
 # (rings, bearings; the skirt's when it reads the oil per node). Reference:
-# solver.lubrication.oil.cross itself; tests/solver/lubrication/test_kernels_rings.py
+# solver.lubrication.oil.cross itself; tests/solver/rings/test_kernels.py
 # holds the two together.
 
 
@@ -1286,11 +1286,11 @@ def ring_march_ref(
 
 # --- blow-by labyrinth ---
 #
-# The orifice-volume chain of solver.blowby: the end-gap orifice (isentropic,
+# The orifice-volume chain of solver.rings.blowby: the end-gap orifice (isentropic,
 # choked, a straight line to zero flow near equal pressures) and one cycle of
 # backward Euler on the land pressures. Plain references: ``blowby_psi_ref``,
 # ``blowby_orifice_ref``, ``labyrinth_cycle_ref`` (dense Newton solves);
-# tests/solver/lubrication/test_kernels_rings.py holds each pair together.
+# tests/solver/rings/test_kernels.py holds each pair together.
 
 BLOWBY_LINEAR_BAND = 1.0e-4
 """Pressure ratios within this of 1 use a straight line to zero flow instead of the
@@ -1301,7 +1301,8 @@ Jacobian). The flow there is below 1.5 % of the choked flow."""
 @njit(cache=True, nogil=True, error_model="numpy")
 def blowby_psi(r, kappa):
     """The orifice's dimensionless mass flux ``psi(r)``, ``r = p_down/p_up <= 1``, and
-    ``dpsi/dr`` (:func:`solver.blowby.orifice_mass_flow`). Reference: :func:`blowby_psi_ref`."""
+    ``dpsi/dr`` (:func:`solver.rings.blowby.orifice_mass_flow`). Reference:
+    :func:`blowby_psi_ref`."""
     rc = (2.0 / (kappa + 1.0)) ** (kappa / (kappa - 1.0))
     k = 2.0 * kappa / (kappa - 1.0)
     a = 2.0 / kappa
@@ -1321,7 +1322,7 @@ def blowby_psi(r, kappa):
 def blowby_orifice(p1, p2, coef, kappa):
     """Flow from side 1 to side 2 and its derivatives ``(m, dm/dp1, dm/dp2)``;
     ``coef = Cd A / sqrt(R T)``. References: :func:`blowby_orifice_ref`,
-    :func:`solver.blowby.orifice_mass_flow`."""
+    :func:`solver.rings.blowby.orifice_mass_flow`."""
     if coef == 0.0:
         return 0.0, 0.0, 0.0
     if p1 >= p2:
@@ -1480,7 +1481,7 @@ def labyrinth_cycle_ref(p_top, p_bottom, coef, cap, dt, kappa, p0, pressures, fl
 
 # --- bearing mobility ---
 #
-# Booker's mobility method of solver.mobility: the map's stretched angle, its
+# Booker's mobility method of solver.bearings.mobility: the map's stretched angle, its
 # periodic Catmull-Rom bicubic interpolation, the squeeze velocity it gives and the
 # fixed-step BDF2 orbit. Plain references: ``map_interp_ref`` (padded numpy tables)
 # and ``mobility_cycles_ref`` (numpy Newton); tests/solver/lubrication/
@@ -1488,10 +1489,10 @@ def labyrinth_cycle_ref(p_top, p_bottom, coef, cap, dt, kappa, p0, pressures, fl
 
 MAP_STRETCH_POWER = 0.5
 """``k = tan(phi_s/2)^MAP_STRETCH_POWER`` of :func:`map_stretch` (part of every
-map's cache key, solver.mobility.STRETCH_POWER)."""
+map's cache key, solver.bearings.mobility.STRETCH_POWER)."""
 MAP_LOG_M, MAP_TURN, MAP_LOG_P, MAP_TORQUE, MAP_COUETTE, MAP_SIDE, MAP_COUETTE_FULL = range(7)
-"""Tables of a mobility map, stacked in this order (solver.mobility.MobilityMap); the
-oil's maps (solver.mobility.OilMap) add the Couette integrals with the film fraction
+"""Tables of a mobility map, stacked in this order (solver.bearings.mobility.MobilityMap); the
+oil's maps (solver.bearings.mobility.OilMap) add the Couette integrals with the film fraction
 and of the full film, and the side flow."""
 
 
@@ -1513,7 +1514,7 @@ def map_stretch(eps):
 @njit(cache=True, nogil=True, error_model="numpy")
 def map_eta_of_gamma(gamma, k):
     """The map's angle ``eta`` in ``[0, 2 pi)`` of the load angle ``gamma``:
-    ``tan(gamma/2) = k tan(eta/2)`` (inverse: solver.mobility._gamma_of_eta)."""
+    ``tan(gamma/2) = k tan(eta/2)`` (inverse: solver.bearings.mobility._gamma_of_eta)."""
     g = gamma % (2.0 * math.pi)
     return 2.0 * math.atan2(math.sin(0.5 * g), k * math.cos(0.5 * g))
 
@@ -1922,7 +1923,7 @@ def oil_map_barus_amplitude_ref(fields, wcos, wsin, abars):
 def oil_map_layer(abar, da, n_a):
     """Layers ``(i, i + 1)`` and the weight of the upper one at ``abar = alpha |W|/R^2``
     on layers ``da`` apart from 0; ``abar`` beyond the last layer is held there (the
-    caller checks the reach, :class:`solver.mobility.OilMap`)."""
+    caller checks the reach, :class:`solver.bearings.mobility.OilMap`)."""
     if n_a == 1:
         return 0, 0, 0.0
     f = min(max(abar / da, 0.0), n_a - 1.0)
@@ -2048,7 +2049,7 @@ def mobility_cycles_oil(tables, xi_max, da, oil, c, m, load_x, load_y, w_rel, om
     """:func:`mobility_cycles` with the engine's oil (:func:`mobility_velocity_oil`):
     the same fixed-step BDF2, chord Newton and cycle test; the same returns.
     Reference: :func:`mobility_cycles` itself, which it equals on a one-layer map
-    without shear thinning (``tests/solver/lubrication/test_kernels_bearings.py``)."""
+    without shear thinning (``tests/solver/bearings/test_kernels.py``)."""
     n = load_x.size
     n_out = n // substeps
     e_out = np.zeros((n_out, 2))
@@ -3161,12 +3162,12 @@ def skirt_jacobian_ref(
 
 # --- steady journal ---
 #
-# The steady journal bearing of solver.lubrication.journal (POST /v1/bearings/steady):
+# The steady journal bearing of solver.bearings.journal (POST /v1/bearings/steady):
 # its full-width film on a uniform grid, ambient at both ends, periodic round the
 # journal, the journal turning, assembled, solved by ``psor_rb`` and integrated in one
 # call. Plain reference: the same film through solver.lubrication.reynolds
 # (``journal_film``, ``solve``, ``load``, ``friction``, ``edge_flows(method="wall")``);
-# tests/solver/lubrication/test_journal.py holds the two together.
+# tests/solver/bearings/test_journal.py holds the two together.
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
@@ -3280,7 +3281,7 @@ def journal_steady_film(
 # costs the red-black sweeps and little else; and the Newton matrix the mobility map
 # gives. Plain references: :meth:`solver.bearings.BearingFilm.solve` (the film
 # through solver.lubrication.reynolds) and ``mobility_newton_parts_ref``;
-# tests/solver/lubrication/test_kernels_bearings.py holds each pair together.
+# tests/solver/bearings/test_kernels.py holds each pair together.
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

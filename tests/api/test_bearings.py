@@ -7,7 +7,7 @@ import math
 import httpx
 import pytest
 
-from solver.lubrication.journal import JournalBearing, steady_journal
+from solver.bearings.journal import JournalBearing, steady_journal
 
 pytestmark = pytest.mark.anyio
 

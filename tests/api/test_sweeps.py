@@ -44,7 +44,7 @@ from api.sweeps import (
 from db.models import Sweep, utcnow
 from db.store import Store
 from solver import SOLVER_VERSION, run_case
-from solver.kinematics import max_crank_offset
+from solver.crank_train.kinematics import max_crank_offset
 from solver.presets import ENGINES
 from tests.api import faulty
 from tests.api.conftest import poll, serving

@@ -98,7 +98,7 @@ def test_the_skirt_friction_joins_the_axial_balance_of_the_side_force():
     skirt is solved."""
     from dataclasses import replace
 
-    from solver.kinematics import crank_geometry, kinematics
+    from solver.crank_train.kinematics import crank_geometry, kinematics
 
     case = full_load_case(12.0, step_deg=5.0)
     with_skirt = run_case(replace(case, options=Options(crank_step_deg=5.0, components=("skirt",))))

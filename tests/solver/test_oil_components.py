@@ -20,9 +20,9 @@ from solver.bearings import (
     solve_bearing_oil,
     solve_bearings,
 )
+from solver.bearings.mobility import mobility_orbit_oil
 from solver.case import crank_train_state, run_case
 from solver.lubrication import oil as lube
-from solver.mobility import mobility_orbit_oil
 from solver.params import Case, OilEffects, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.rings import PAPER_L4_RINGS, ring_temperatures, ring_viscosity, solve_rings

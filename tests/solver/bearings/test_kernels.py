@@ -17,8 +17,8 @@ import math
 import numpy as np
 import pytest
 
-from solver import mobility as mob
 from solver.bearings import PAPER_L4_BEARINGS, BearingDuty, BearingFilm, BearingNumerics
+from solver.bearings import mobility as mob
 from solver.lubrication import kernels as k
 
 MAIN = PAPER_L4_BEARINGS.mains[0]
@@ -150,7 +150,7 @@ def test_the_fd_step_kernel_follows_its_reference_over_an_orbit():
     step and by its numpy reference on the film of solver.lubrication.reynolds: the
     same steps and solves (the two differ by round-off, below the Newton tolerance
     1e-4 that ends each step), the same orbit to 1e-6."""
-    from solver.bearings import _fd_orbit, bearing_duties
+    from solver.bearings.model import _fd_orbit, bearing_duties
     from solver.case import crank_train_state
     from tests.solver.conftest import full_load_case
 

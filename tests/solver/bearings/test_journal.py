@@ -15,7 +15,7 @@ import time
 import numpy as np
 import pytest
 
-from solver.lubrication import journal as jb
+from solver.bearings import journal as jb
 from solver.lubrication import reynolds as rey
 from solver.params import InputError
 

@@ -18,11 +18,11 @@ import math
 import numpy as np
 import pytest
 
-from solver import rings
-from solver.blowby import LINEAR_BAND, orifice_mass_flow
 from solver.lubrication import kernels as k
 from solver.presets import PAPER_L4
 from solver.rings import PAPER_L4_RINGS, RingNumerics, land_film
+from solver.rings import model as rings
+from solver.rings.blowby import LINEAR_BAND, orifice_mass_flow
 
 PACK = PAPER_L4_RINGS
 BORE = PAPER_L4.crank_train.bore

@@ -1,11 +1,11 @@
-"""The orifice-volume labyrinth of the ring pack (solver.blowby); its kernels against
-their references: tests/solver/lubrication/test_kernels_rings.py."""
+"""The orifice-volume labyrinth of the ring pack (solver.rings.blowby); its kernels against
+their references: tests/solver/rings/test_kernels.py."""
 
 import numpy as np
 import pytest
 
-from solver.blowby import LINEAR_BAND, orifice_mass_flow, solve_labyrinth
 from solver.params import InputError
+from solver.rings.blowby import LINEAR_BAND, orifice_mass_flow, solve_labyrinth
 
 KAPPA = 1.35
 GAS = {"cd": 0.65, "gas_constant": 287.0, "temperature": 400.0, "kappa": KAPPA}

@@ -186,7 +186,7 @@ def tabulate_oil_map(width_ratio: float, numerics) -> OilMap:
     """Tabulate the oil's map of a bearing of ``B/D = width_ratio`` on the film grid of
     ``numerics``: the Reynolds solves of :func:`tabulate_map`, each unit film then read
     at every Barus layer (module docstring)."""
-    from solver.bearings import BearingFilm
+    from solver.bearings.model import BearingFilm
 
     nm = numerics
     film = BearingFilm(1.0, 2.0 * width_ratio, 1.0, 1.0, nm)
@@ -287,7 +287,7 @@ def tabulate_map(width_ratio: float, numerics) -> MobilityMap:
     """Tabulate the map of a bearing of ``B/D = width_ratio`` on the film grid of
     ``numerics`` (a :class:`~solver.bearings.BearingNumerics`): about
     ``n_xi * (n_gamma + 1)`` Reynolds solves."""
-    from solver.bearings import BearingFilm
+    from solver.bearings.model import BearingFilm
 
     nm = numerics
     film = BearingFilm(1.0, 2.0 * width_ratio, 1.0, 1.0, nm)
@@ -482,7 +482,7 @@ def _store_arrays(folder: Path, path: Path, **arrays) -> None:
 def mobility_orbit(name: str, bearing, duty, numerics):
     """The periodic orbit of one bearing by the mobility method (see
     :func:`solver.bearings.solve_orbit`)."""
-    from solver.bearings import BearingFilm, _collapse, _outputs
+    from solver.bearings.model import BearingFilm, _collapse, _outputs
 
     t0 = time.perf_counter()
     nm = numerics
@@ -572,7 +572,7 @@ def mobility_orbit_oil(name: str, bearing, duty, numerics, oil):
     viscosity per step at the least film's Couette rate, the Barus layer of the load;
     the Couette torque with the cavitated arc's film fraction (the map's) times the
     full film's Cross-weighted viscosity, the side flow from the map."""
-    from solver.bearings import BearingFilm, _collapse, _outputs
+    from solver.bearings.model import BearingFilm, _collapse, _outputs
 
     t0 = time.perf_counter()
     nm = numerics

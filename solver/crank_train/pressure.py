@@ -29,7 +29,7 @@ from scipy.integrate import cumulative_trapezoid
 from scipy.interpolate import CubicSpline
 from scipy.optimize import brentq
 
-from solver.kinematics import CrankGeometry, cylinder_volume, kinematics
+from solver.crank_train.kinematics import CrankGeometry, cylinder_volume, kinematics
 from solver.params import (
     Combustion,
     FuelEnergy,

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.kinematics import CrankGeometry, Kinematics
+from solver.crank_train.kinematics import CrankGeometry, Kinematics
 from solver.params import Crankshaft, Masses
 
 

@@ -23,7 +23,6 @@ from dataclasses import fields, replace
 import numpy as np
 import pytest
 
-from solver import mobility as mob
 from solver.bearings import (
     BEARINGS_DEFAULTS,
     PAPER_L4_BEARINGS,
@@ -37,9 +36,10 @@ from solver.bearings import (
     solve_bearings,
     solve_orbit,
 )
+from solver.bearings import journal as jb
+from solver.bearings import mobility as mob
 from solver.case import crank_train_state as run_crank_train
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
-from solver.lubrication import journal as jb
 from solver.params import InputError, Options
 from solver.presets import PAPER_L4
 from solver.result import SERIES

@@ -51,7 +51,7 @@ film's Couette content is below ``2 h_oil`` (:class:`RingPack`), which is where 
 reversal zones get their mixed lubrication.
 
 The gas pressures between the rings come first, from the orifice-volume labyrinth of
-:mod:`solver.blowby`: the ring films do not change the gas flow through the end gaps.
+:mod:`solver.rings.blowby`: the ring films do not change the gas flow through the end gaps.
 
 Module map: :class:`FaceProfile`, :class:`Land`, :class:`Ring`, :class:`RingPack`
 (inputs, once per engine), :data:`PAPER_L4_RINGS` and :data:`RINGS_DEFAULTS`,
@@ -72,13 +72,13 @@ from typing import Literal
 
 import numpy as np
 
-from solver import blowby
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
 from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
 from solver.params import Default, InputError, OilEffects
+from solver.rings import blowby
 
 __all__ = [
     "KGF",
@@ -470,7 +470,7 @@ class RingNumerics:
         this, relative, between two cycles
     max_cycles : film cycles before :class:`~solver.components.ConvergenceError`
     blowby_tol, max_blowby_cycles : the labyrinth's periodicity (see
-        :func:`solver.blowby.solve_labyrinth`)
+        :func:`solver.rings.blowby.solve_labyrinth`)
     """
 
     nodes_per_land: int = 61
@@ -892,7 +892,7 @@ class RingPackSolution:
     """The ring pack over one cycle.
 
     films : one :class:`RingFilm` per ring
-    labyrinth : the gas state (:class:`solver.blowby.Labyrinth`)
+    labyrinth : the gas state (:class:`solver.rings.blowby.Labyrinth`)
     p_above, p_below : gas pressure on each ring's two sides ``(n_rings, n)`` [Pa]
     power : ring-pack friction power [W]
     """

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from solver.kinematics import crank_geometry, kinematics, max_crank_offset
+from solver.crank_train.kinematics import crank_geometry, kinematics, max_crank_offset
 from solver.params import InputError
 
 OFFSETS_MM = [0.0, 5.0, 9.0, 12.0, 15.0, 20.0, 25.0]

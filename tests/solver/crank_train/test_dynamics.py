@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from solver.case import run_case
-from solver.dynamics import cylinder_forces, main_bearing_loads
-from solver.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
+from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
 from solver.params import Case, Combustion, FuelEnergy, OperatingPoint, Options, SyntheticPressure
 from tests.solver.conftest import full_load_case
 

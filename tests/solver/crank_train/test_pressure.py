@@ -5,7 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from solver.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
+from solver.crank_train.pressure import cylinder_pressure
 from solver.params import (
     Combustion,
     FuelEnergy,
@@ -15,7 +16,6 @@ from solver.params import (
     PeakTarget,
     SyntheticPressure,
 )
-from solver.pressure import cylinder_pressure
 
 THETA = np.radians(np.arange(720.0))
 

@@ -56,14 +56,14 @@ Two methods (``BearingNumerics.method``):
   previous cycle's within ``orbit_tol`` at three angles running.
 * ``"mobility"``: Booker's quasi-static mobility method: ``u`` from a finite-bearing
   mobility map ``u = W c^3 / (eta R^4) M(epsilon, load angle)`` tabulated once from
-  the same finite-difference film (:mod:`solver.mobility`, cached on disk), the
+  the same finite-difference film (:mod:`solver.bearings.mobility`, cached on disk), the
   same equation of motion stepped by fixed-step BDF2 in a compiled kernel, whole
   cycles from the centred journal until ``e`` repeats within ``orbit_tol`` at every
   crank angle.
 
 **Friction.** The torque that resists the journal's rotation relative to the shell
 (``w_rel = w_j - w_b``), Couette over the full film (the cavitated zone shears
-too, as in :mod:`solver.lubrication.journal`) plus the pressure-gradient term of
+too, as in :mod:`solver.bearings.journal`) plus the pressure-gradient term of
 the kernels' :func:`~solver.lubrication.reynolds.friction`:
 
 .. math:: T = \\int \\frac{\\eta\\, w_{rel} R^2}{h} dA + \\int \\frac{h}{2}
@@ -423,7 +423,7 @@ def bearing_duties(state: CrankTrainState, n_mains: int | None = None) -> dict[s
     """The duty of the con-rod bearing and of every main from the crank-train state.
 
     Con-rod: the load of the crank pin on the big end in the rod frame
-    (:mod:`solver.dynamics`); the crank pin turns at ``omega``, the shell with the
+    (:mod:`solver.crank_train.dynamics`); the crank pin turns at ``omega``, the shell with the
     rod at ``-beta_d`` about ``+z`` (the rod angle ``beta`` grows clockwise), so the
     pin turns at ``omega + beta_d`` relative to the shell. Mains: the load of each
     journal on the block, journal at ``omega``, shell still.
@@ -822,7 +822,7 @@ class _FdStepper:
         self.map = None
         self.map_scale = bearing.clearance**3 / (eta * bearing.radius**4)
         if numerics.fd_jacobian == "map":
-            from solver.mobility import mobility_map, oil_map
+            from solver.bearings.mobility import mobility_map, oil_map
 
             if oil is None:
                 self.map = mobility_map(bearing.width_ratio, _helper_numerics(numerics))
@@ -1146,7 +1146,7 @@ def _start_state(
     mobility orbit's (``fd_start="mobility"``, a few milliseconds; it only shortens
     the transient, the FD orbit is the FD film's own), else the centred journal."""
     if nm.fd_start == "mobility":
-        from solver.mobility import mobility_orbit, mobility_orbit_oil
+        from solver.bearings.mobility import mobility_orbit, mobility_orbit_oil
 
         try:
             if oil is None:
@@ -1395,7 +1395,7 @@ def solve_bearing_oil(
     mobility slope, at most three FD orbits. Without ``effects.heat_balance`` the film
     is at the feed temperature.
     """
-    from solver.mobility import mobility_orbit_oil
+    from solver.bearings.mobility import mobility_orbit_oil
 
     fx = effects or OilEffects()
     nm = numerics or BearingNumerics()
@@ -1515,7 +1515,7 @@ def solve_orbit(
     nm = numerics or BearingNumerics()
     if nm.method == "fd":
         return _fd_orbit(name, bearing, duty, nm)
-    from solver.mobility import mobility_orbit
+    from solver.bearings.mobility import mobility_orbit
 
     return mobility_orbit(name, bearing, duty, nm)
 
