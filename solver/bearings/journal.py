@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-from solver.lubrication import kernels
+from solver.bearings import kernels
 from solver.lubrication.reynolds import (
     ConvergenceError,
     Grid1D,
@@ -334,7 +334,7 @@ def _steady_compiled(
     grid: Grid2D,
     t0: float,
 ) -> SteadyJournal:
-    """:func:`steady_journal` by :func:`~solver.lubrication.kernels.journal_steady_film`
+    """:func:`steady_journal` by :func:`~solver.bearings.kernels.journal_steady_film`
     (one compiled call per film, warm-started along the search): the same film, the
     same figures as the reference path through solver.lubrication.reynolds."""
     r, c, eta = bearing.radius, bearing.clearance, bearing.viscosity

@@ -22,7 +22,7 @@ film force, hence the load angle ``gamma(alpha)`` (monotone); the map stores, on
 grid uniform in ``xi = -ln(1 - epsilon)`` (dense towards the wall) and in an angle
 ``eta`` with ``tan(gamma/2) = k(epsilon) tan(eta/2)`` (dense about the line of
 centres near the wall, where a squeeze turns the load through a few degrees only,
-see :func:`~solver.lubrication.kernels.map_stretch`), ``ln|M|``, the turn
+see :func:`~solver.bearings.kernels.map_stretch`), ``ln|M|``, the turn
 ``alpha - gamma`` of the velocity from the load, the peak pressure
 ``ln(p_max R^2/|W|)`` and the pressure-gradient torque over ``c |W|``, each read
 back with periodic Catmull-Rom bicubic interpolation. It is cached as ``.npz`` under
@@ -43,12 +43,12 @@ layers in the Barus load ``abar = alpha |W|/R^2`` (Barus piezoviscosity,
 ``eta = eta_s exp(alpha p)``). The film equation is exact for the reduced pressure
 ``q = (1 - exp(-alpha p))/alpha`` (a field of the isoviscous shape): for each unit
 film of the tabulation and each layer the amplitude that carries ``abar`` is found
-(:func:`~solver.lubrication.kernels.oil_map_barus_amplitude`), the pressure
+(:func:`~solver.bearings.kernels.oil_map_barus_amplitude`), the pressure
 ``alpha p = -ln(1 - alpha q)`` (held beyond ``alpha p = 3``,
 :data:`solver.lubrication.oil.BARUS_HOLD`) gives the load angle, mobility, peak and
 torque of that layer; no Reynolds solve more than the plain map's. Read
 back linear between layers. The orbit
-(:func:`~solver.lubrication.kernels.mobility_cycles_oil`) takes one viscosity per
+(:func:`~solver.bearings.kernels.mobility_cycles_oil`) takes one viscosity per
 step, the Cross law at the least film's Couette rate.
 
 The ``@njit`` kernels (the map's interpolation, the squeeze velocity, the orbit) are
@@ -70,14 +70,14 @@ from pathlib import Path
 
 import numpy as np
 
+from solver.bearings import kernels
 from solver.components import ConvergenceError
-from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 
 MAP_VERSION = 2
 """Part of every map's cache key: bump it when the tabulation changes."""
 STRETCH_POWER = kernels.MAP_STRETCH_POWER
-"""``k = tan(phi_s/2)^STRETCH_POWER`` of :func:`~solver.lubrication.kernels.map_stretch`
+"""``k = tan(phi_s/2)^STRETCH_POWER`` of :func:`~solver.bearings.kernels.map_stretch`
 (part of the cache key)."""
 
 __all__ = [
@@ -268,7 +268,7 @@ def tabulate_oil_map(width_ratio: float, numerics) -> OilMap:
 
 
 def _barus_ap(aq: np.ndarray) -> np.ndarray:
-    """:func:`~solver.lubrication.kernels.barus_ap` on an array."""
+    """:func:`~solver.bearings.kernels.barus_ap` on an array."""
     hold = lube.BARUS_HOLD
     aq_hold = -math.expm1(-hold)
     inside = -np.log1p(-np.minimum(aq, aq_hold))

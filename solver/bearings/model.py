@@ -91,8 +91,8 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
+from solver.bearings import kernels
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
-from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.params import Default, InputError, OilEffects
@@ -564,7 +564,7 @@ bearing_film_solve`, whose reference :meth:`solve` is): ``p`` is the warm start 
     def stiffness_compiled(self, eps: float, p: np.ndarray) -> np.ndarray:
         """:meth:`stiffness` at eccentricity ratio ``eps`` on the cavitated set of the
         pressure ``p`` (a :meth:`solve_compiled` solution), in one compiled call
-        (:func:`~solver.lubrication.kernels.bearing_film_stiffness`)."""
+        (:func:`~solver.bearings.kernels.bearing_film_stiffness`)."""
         cav = (p <= 0.0) & ~np.broadcast_to(self.edge, p.shape)
         return kernels.bearing_film_stiffness(
             eps, self.clearance, self.viscosity, *self._kernel_args, cav
@@ -591,7 +591,7 @@ bearing_film_solve`, whose reference :meth:`solve` is): ``p`` is the warm start 
     def film_fraction(self, p: np.ndarray, eps: float, direction: int) -> np.ndarray:
         """Film fraction of the cavitated zone of the pressure ``p`` at ``eps``, the
         oil transported round the journal along ``direction`` (+1, -1): plain
-        reference of :func:`~solver.lubrication.kernels.bearing_film_fraction`."""
+        reference of :func:`~solver.bearings.kernels.bearing_film_fraction`."""
         hn = self.clearance * (1.0 + eps * self.cos_nodes)
         nx, nz = p.shape
         theta = np.ones((nx, nz))
@@ -624,7 +624,7 @@ bearing_film_solve`, whose reference :meth:`solve` is): ``p`` is the warm start 
         Couette torque is ``w_rel R^2 C``; the shear takes no pressure factor,
         :func:`solver.lubrication.oil.barus`) and the side flow out of both edges
         [m^3/s]; plain reference of the last two returns of
-        :func:`~solver.lubrication.kernels.bearing_film_solve_oil` (``alpha`` does not
+        :func:`~solver.bearings.kernels.bearing_film_solve_oil` (``alpha`` does not
         enter: the flow is the reduced pressure's)."""
         direction = -1 if u_t >= 0.0 else 1
         hz = self.clearance * (1.0 + eps * self.cos_faces)
@@ -757,7 +757,7 @@ class FilmOil:
 
     def film_viscosity(self, w_abs, radius: float, clearance: float, eps):
         """The mobility method's one viscosity per instant: the Cross law at the least
-        film's Couette rate (:func:`~solver.lubrication.kernels.oil_film_viscosity`)."""
+        film's Couette rate (:func:`~solver.bearings.kernels.oil_film_viscosity`)."""
         e = np.asarray(eps, float)
         if not self.thinning:
             return np.full(e.shape, self.eta0)
@@ -803,7 +803,7 @@ def film_oil(oil: lube.Oil, temperature: float, effects: OilEffects | None = Non
 class _FdStepper:
     """Newton iteration of one implicit BDF2 step on the Reynolds film.
 
-    :meth:`step` is one compiled call (:func:`~solver.lubrication.kernels.bearing_fd_step`);
+    :meth:`step` is one compiled call (:func:`~solver.bearings.kernels.bearing_fd_step`);
     :meth:`step_ref` the same iteration in numpy on the film of
     :mod:`solver.lubrication.reynolds` (its plain reference; a stepper uses one or
     the other).

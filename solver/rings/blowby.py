@@ -32,8 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from solver.components import ConvergenceError
-from solver.lubrication import kernels
 from solver.params import InputError
+from solver.rings import kernels
 
 __all__ = [
     "LINEAR_BAND",

@@ -73,12 +73,11 @@ from typing import Literal
 import numpy as np
 
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
-from solver.lubrication import kernels
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
 from solver.params import Default, InputError, OilEffects
-from solver.rings import blowby
+from solver.rings import blowby, kernels
 
 __all__ = [
     "KGF",

@@ -1,4 +1,4 @@
-"""The bearing-mobility kernels of ``solver/lubrication/kernels.py`` against their plain
+"""The bearings kernels of ``solver/bearings/kernels.py`` against their plain
 references.
 
 Tolerances: the interpolation is the same Catmull-Rom arithmetic as the padded numpy
@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 
 from solver.bearings import PAPER_L4_BEARINGS, BearingDuty, BearingFilm, BearingNumerics
+from solver.bearings import kernels as k
 from solver.bearings import mobility as mob
-from solver.lubrication import kernels as k
 
 MAIN = PAPER_L4_BEARINGS.mains[0]
 W_CRANK = 2000.0 * math.pi / 30.0
@@ -186,7 +186,7 @@ def _barus_ref(q, alpha):
 @pytest.mark.parametrize("alpha", [0.0, 15e-9])
 def test_the_oil_film_kernel_is_the_reference_film_with_the_oils_conductances(eps, u_r, u_t, alpha):
     """The oil's film kernel against the reference film: the Cross law's conductances
-    (:func:`~solver.lubrication.kernels.bearing_conductances`) in
+    (:func:`~solver.bearings.kernels.bearing_conductances`) in
     solver.lubrication.reynolds, the same reduced pressure; Barus's pressure, its forces
     and peak from it; the Couette integral and side flow of ``BearingFilm.oil_integrals``."""
     from solver.lubrication import reynolds as rey

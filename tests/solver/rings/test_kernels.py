@@ -1,4 +1,4 @@
-"""The ring-pack and blow-by kernels of ``solver/lubrication/kernels.py`` against their
+"""The ring-pack and blow-by kernels of ``solver/rings/kernels.py`` against their
 plain references.
 
 Tolerances: the table read and the orifice are the same arithmetic in another order
@@ -18,9 +18,9 @@ import math
 import numpy as np
 import pytest
 
-from solver.lubrication import kernels as k
 from solver.presets import PAPER_L4
 from solver.rings import PAPER_L4_RINGS, RingNumerics, land_film
+from solver.rings import kernels as k
 from solver.rings import model as rings
 from solver.rings.blowby import LINEAR_BAND, orifice_mass_flow
 
