@@ -4,14 +4,29 @@ The model: docs/model.md §Journal bearings, §Steady journal bearing.
 
 Module map
 ----------
-model     the bearings' inputs, the FD orbit (BDF2 + Newton on the film), the heat
-          balance on the engine's oil, the component adapter (``bearings_component``)
+model     the engine's bearings and their defaults, the duties from the crank train, the
+          FD orbit (BDF2 + Newton on the film), the heat balance on the engine's oil,
+          the component adapter (``bearings_component``)
+film      what both orbit methods share: one bearing, its numerics and duty, the FD film
+          in the line-of-centres frame, the orbit it gives, the film's oil
 mobility  Booker's mobility method: the finite-bearing maps (tabulated, cached on
           disk) and the quasi-static orbit
 journal   the steady finite journal bearing (``POST /v1/bearings/steady``): load,
           attitude, Sommerfeld, friction, side flow
+kernels   their numba kernels (mobility maps and march, steady journal, FD film and
+          step), each beside its plain reference
 """
 
+from solver.bearings.film import (
+    Bearing,
+    BearingDuty,
+    BearingFilm,
+    BearingNumerics,
+    BearingOrbit,
+    FilmOil,
+    collapse_error,
+    orbit_outputs,
+)
 from solver.bearings.journal import (
     JournalBearing,
     JournalSettings,
@@ -44,13 +59,7 @@ from solver.bearings.model import (
     PAPER_L4_BEARINGS,
     TEMPERATURE_TOL,
     VISCOSITY,
-    Bearing,
-    BearingDuty,
-    BearingFilm,
-    BearingNumerics,
-    BearingOrbit,
     EngineBearings,
-    FilmOil,
     HeatBalance,
     bearing_duties,
     bearings_component,
@@ -93,6 +102,7 @@ __all__ = [
     "bearing_duties",
     "bearings_component",
     "cache_dir",
+    "collapse_error",
     "default_bearings",
     "feed_flow",
     "film_oil",
@@ -102,6 +112,7 @@ __all__ = [
     "mobility_orbit",
     "mobility_orbit_oil",
     "oil_map",
+    "orbit_outputs",
     "solve_bearing_oil",
     "solve_bearing_orbits",
     "solve_bearings",

@@ -71,8 +71,19 @@ from pathlib import Path
 import numpy as np
 
 from solver.bearings import kernels
+from solver.bearings.film import (
+    Bearing,
+    BearingDuty,
+    BearingFilm,
+    BearingNumerics,
+    BearingOrbit,
+    FilmOil,
+    collapse_error,
+    orbit_outputs,
+)
 from solver.components import ConvergenceError
 from solver.lubrication import oil as lube
+from solver.params import InputError
 
 MAP_VERSION = 2
 """Part of every map's cache key: bump it when the tabulation changes."""
@@ -182,12 +193,10 @@ class OilMap:
         return kernels.oil_map_interp_many(self.tables, xi, g, a, self.xi_max, self.da)
 
 
-def tabulate_oil_map(width_ratio: float, numerics) -> OilMap:
+def tabulate_oil_map(width_ratio: float, numerics: BearingNumerics) -> OilMap:
     """Tabulate the oil's map of a bearing of ``B/D = width_ratio`` on the film grid of
     ``numerics``: the Reynolds solves of :func:`tabulate_map`, each unit film then read
     at every Barus layer (module docstring)."""
-    from solver.bearings.model import BearingFilm
-
     nm = numerics
     film = BearingFilm(1.0, 2.0 * width_ratio, 1.0, 1.0, nm)
     n_xi, n_g = nm.map_eccentricity_points, nm.map_angle_points
@@ -283,12 +292,10 @@ class _Field:
         self.p = p
 
 
-def tabulate_map(width_ratio: float, numerics) -> MobilityMap:
+def tabulate_map(width_ratio: float, numerics: BearingNumerics) -> MobilityMap:
     """Tabulate the map of a bearing of ``B/D = width_ratio`` on the film grid of
     ``numerics`` (a :class:`~solver.bearings.BearingNumerics`): about
     ``n_xi * (n_gamma + 1)`` Reynolds solves."""
-    from solver.bearings.model import BearingFilm
-
     nm = numerics
     film = BearingFilm(1.0, 2.0 * width_ratio, 1.0, 1.0, nm)
     n_xi, n_g = nm.map_eccentricity_points, nm.map_angle_points
@@ -364,7 +371,7 @@ def cache_dir(override: str | None = None) -> Path:
     return base / "mobility"
 
 
-def _key(width_ratio: float, nm, oil: tuple | None = None) -> str:
+def _key(width_ratio: float, nm: BearingNumerics, oil: tuple | None = None) -> str:
     spec: dict[str, object] = {
         "version": MAP_VERSION,
         "stretch": STRETCH_POWER,
@@ -381,7 +388,7 @@ _MEMORY: dict[str, MobilityMap] = {}
 _OIL_MEMORY: dict[str, OilMap] = {}
 
 
-def oil_map(width_ratio: float, numerics) -> OilMap:
+def oil_map(width_ratio: float, numerics: BearingNumerics) -> OilMap:
     """The oil's map for ``B/D = width_ratio`` (:class:`OilMap`): from memory, from the
     disk cache, or tabulated now and cached, as :func:`mobility_map`."""
     key = "oil-" + _key(width_ratio, numerics, oil=(OIL_MAP_VERSION, ABAR_STEP, ABAR_LAYERS))
@@ -412,7 +419,7 @@ def oil_map(width_ratio: float, numerics) -> OilMap:
     return om
 
 
-def mobility_map(width_ratio: float, numerics) -> MobilityMap:
+def mobility_map(width_ratio: float, numerics: BearingNumerics) -> MobilityMap:
     """The map for ``B/D = width_ratio``: from memory, from the disk cache, or
     tabulated now and cached (a cache that cannot be written is skipped)."""
     key = _key(width_ratio, numerics)
@@ -479,16 +486,10 @@ def _store_arrays(folder: Path, path: Path, **arrays) -> None:
 # --------------------------------------------------------------------------- #
 
 
-def mobility_orbit(name: str, bearing, duty, numerics):
-    """The periodic orbit of one bearing by the mobility method (see
-    :func:`solver.bearings.solve_orbit`)."""
-    from solver.bearings.model import BearingFilm, _collapse, _outputs
-
-    t0 = time.perf_counter()
-    nm = numerics
-    mm = mobility_map(bearing.width_ratio, nm)
-    tables = mm.tables()
-    sub = nm.substeps
+def _substeps(duty: BearingDuty, sub: int) -> tuple[np.ndarray, np.ndarray]:
+    """The crank angles of ``sub`` fixed steps per output step and the duty at them,
+    ``(load_x, load_y, relative_speed, frame_speed, frame_acceleration)`` as rows
+    (the duty's own values at one step per output step, else its periodic spline)."""
     n = duty.theta.size
     th = duty.theta[0] + duty.step / sub * np.arange(n * sub)
     if sub == 1:
@@ -503,7 +504,45 @@ def mobility_orbit(name: str, bearing, duty, numerics):
         )
     else:
         vals = duty.spline()(th)
-    vals = np.ascontiguousarray(vals.T)
+    return th, np.ascontiguousarray(vals.T)
+
+
+def _orbit_error(
+    name: str,
+    bearing: Bearing,
+    nm: BearingNumerics,
+    th: np.ndarray,
+    status: int,
+    where: int,
+    residual: float,
+) -> ConvergenceError:
+    """The error of an orbit kernel's non-zero ``status`` (1 film collapse, 2 a step
+    that did not converge, else no repeated orbit) at step ``where``."""
+    deg = math.degrees(th[(where + 1) % th.size])
+    if status == 1:
+        return collapse_error(name, deg, residual, bearing)
+    if status == 2:
+        return ConvergenceError(
+            f"bearings: {name} mobility step at crank angle {deg % 720.0:.1f} deg did not converge"
+        )
+    return ConvergenceError(
+        f"bearings: the {name} orbit did not repeat within {nm.max_cycles} cycles "
+        f"(change over the last cycle {residual:.2e} > {nm.orbit_tol:.0e})"
+    )
+
+
+def mobility_orbit(
+    name: str, bearing: Bearing, duty: BearingDuty, numerics: BearingNumerics
+) -> BearingOrbit:
+    """The periodic orbit of one bearing by the mobility method (see
+    :func:`solver.bearings.solve_orbit`)."""
+    t0 = time.perf_counter()
+    nm = numerics
+    mm = mobility_map(bearing.width_ratio, nm)
+    tables = mm.tables()
+    sub = nm.substeps
+    n = duty.theta.size
+    th, vals = _substeps(duty, sub)
     r, c, eta = bearing.radius, bearing.clearance, bearing.viscosity
     scale = c * c / (eta * r**4)
     dt = duty.step / sub / duty.omega
@@ -529,18 +568,7 @@ def mobility_orbit(name: str, bearing, duty, numerics):
         50,
     )
     if status:
-        deg = math.degrees(th[(where + 1) % th.size])
-        if status == 1:
-            raise _collapse(name, deg, residual, bearing)
-        if status == 2:
-            raise ConvergenceError(
-                f"bearings: {name} mobility step at crank angle "
-                f"{deg % 720.0:.1f} deg did not converge"
-            )
-        raise ConvergenceError(
-            f"bearings: the {name} orbit did not repeat within {nm.max_cycles} cycles "
-            f"(change over the last cycle {residual:.2e} > {nm.orbit_tol:.0e})"
-        )
+        raise _orbit_error(name, bearing, nm, th, status, where, residual)
     eps = np.hypot(e[:, 0], e[:, 1])
     psi = np.arctan2(e[:, 1], e[:, 0])
     wm = np.hypot(duty.load_x, duty.load_y)
@@ -549,7 +577,7 @@ def mobility_orbit(name: str, bearing, duty, numerics):
     p_max = wm / r**2 * np.exp(q[2])
     t_pois = c * wm * q[3]
     film = BearingFilm(r, bearing.width, c, eta, nm)
-    return _outputs(
+    return orbit_outputs(
         name,
         bearing,
         duty,
@@ -566,39 +594,24 @@ def mobility_orbit(name: str, bearing, duty, numerics):
     )
 
 
-def mobility_orbit_oil(name: str, bearing, duty, numerics, oil):
+def mobility_orbit_oil(
+    name: str, bearing: Bearing, duty: BearingDuty, numerics: BearingNumerics, oil: FilmOil
+) -> BearingOrbit:
     """The periodic orbit of one bearing by the mobility method with the engine's oil
     (``oil`` a :class:`solver.bearings.FilmOil`): the oil's map (:func:`oil_map`), one
     viscosity per step at the least film's Couette rate, the Barus layer of the load;
     the Couette torque with the cavitated arc's film fraction (the map's) times the
     full film's Cross-weighted viscosity, the side flow from the map."""
-    from solver.bearings.model import BearingFilm, _collapse, _outputs
-
     t0 = time.perf_counter()
     nm = numerics
     om = oil_map(bearing.width_ratio, nm)
     sub = nm.substeps
     n = duty.theta.size
-    th = duty.theta[0] + duty.step / sub * np.arange(n * sub)
-    if sub == 1:
-        vals = np.column_stack(
-            [
-                duty.load_x,
-                duty.load_y,
-                duty.relative_speed,
-                duty.frame_speed,
-                duty.frame_acceleration,
-            ]
-        )
-    else:
-        vals = duty.spline()(th)
-    vals = np.ascontiguousarray(vals.T)
+    th, vals = _substeps(duty, sub)
     r, c = bearing.radius, bearing.clearance
     wm = np.hypot(duty.load_x, duty.load_y)
     abar = oil.alpha * wm / r**2
     if float(abar.max(initial=0.0)) > om.abar_max:
-        from solver.params import InputError
-
         raise InputError(
             "oil.pressure_viscosity",
             oil.alpha,
@@ -614,18 +627,7 @@ def mobility_orbit_oil(name: str, bearing, duty, numerics, oil):
         1e-11, 50,
     )  # fmt: skip
     if status:
-        deg = math.degrees(th[(where + 1) % th.size])
-        if status == 1:
-            raise _collapse(name, deg, residual, bearing)
-        if status == 2:
-            raise ConvergenceError(
-                f"bearings: {name} mobility step at crank angle "
-                f"{deg % 720.0:.1f} deg did not converge"
-            )
-        raise ConvergenceError(
-            f"bearings: the {name} orbit did not repeat within {nm.max_cycles} cycles "
-            f"(change over the last cycle {residual:.2e} > {nm.orbit_tol:.0e})"
-        )
+        raise _orbit_error(name, bearing, nm, th, status, where, residual)
     eps = np.hypot(e[:, 0], e[:, 1])
     psi = np.arctan2(e[:, 1], e[:, 0])
     gamma = np.arctan2(duty.load_y, duty.load_x) - psi
@@ -641,7 +643,7 @@ def mobility_orbit_oil(name: str, bearing, duty, numerics, oil):
     else:  # the full film's integral is exact in eps
         c_int = eta_c * film.couette_integral(eps)
     side = wm * c**3 / (eta_film * r**2) * q[kernels.MAP_SIDE]
-    return _outputs(
+    return orbit_outputs(
         name,
         bearing,
         duty,
