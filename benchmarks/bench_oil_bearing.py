@@ -40,7 +40,6 @@ through the app in this process (its ``solve_ms``), on ROSS FluidFlow's grid
 from __future__ import annotations
 
 import argparse
-import contextlib
 import logging
 import math
 import os
@@ -50,6 +49,7 @@ import time
 from dataclasses import replace
 
 import numpy as np
+from common import quiet
 
 from solver.bearings import Bearing, BearingDuty, BearingNumerics, solve_bearing_oil
 from solver.lubrication import oil as lube
@@ -67,24 +67,6 @@ OMEGA = RPM * math.pi / 30.0
 OIL = lube.grade("5W-30")
 NEWTONIAN = OilEffects(shear_thinning=False, piezoviscosity=False)
 FULL_FILM = replace(NEWTONIAN, film_fraction=False)
-
-
-@contextlib.contextmanager
-def _quiet():
-    """Silence the C-level chatter of ROSS's dependencies at import."""
-    sys.stdout.flush()
-    saved = os.dup(1), os.dup(2)
-    with open(os.devnull, "w") as null:
-        os.dup2(null.fileno(), 1)
-        os.dup2(null.fileno(), 2)
-        try:
-            yield
-        finally:
-            sys.stdout.flush()
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            os.close(saved[0])
-            os.close(saved[1])
 
 
 def steady_duty(n: int = 72) -> BearingDuty:
@@ -113,7 +95,7 @@ def ours(method: str, effects: OilEffects) -> dict[str, float]:
 
 
 def ross_thd(n_circ: int, n_axial: int) -> dict[str, float]:
-    with _quiet():
+    with quiet():
         from ross.bearings.plain_journal import PlainJournal
     t_lo, t_hi = 70.0, 130.0
     eta = [float(lube.low_shear_viscosity(OIL, t + lube.CELSIUS)) for t in (t_lo, t_hi)]
@@ -128,7 +110,7 @@ def ross_thd(n_circ: int, n_axial: int) -> dict[str, float]:
         "liquid_thermal_conductivity": 0.13,
     }
     t0 = time.perf_counter()
-    with _quiet():
+    with quiet():
         b = PlainJournal(
             n=0,
             axial_length=L,
@@ -242,7 +224,7 @@ def speed(repeats: int) -> None:
     ours_ms = statistics.median(ms)
     line = f"\nSteady solve, eccentricity 0.6, 80 x 21 nodes: ours {ours_ms:.2f} ms (solve_ms)"
     try:
-        with _quiet():
+        with quiet():
             from ross.bearings.fluid_flow import FluidFlow
             from ross.bearings.fluid_flow_coefficients import calculate_oil_film_force
     except Exception as exc:

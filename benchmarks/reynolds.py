@@ -29,14 +29,12 @@ Sommerfeld numbers are printed with their ratio.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
-import os
 import statistics
-import sys
 import time
 
 import numpy as np
+from common import quiet
 
 from solver.bearings import journal as jb
 from solver.lubrication import reynolds as rey
@@ -154,24 +152,6 @@ def converged_loads() -> tuple[float, float]:
     return out[0], out[1]
 
 
-@contextlib.contextmanager
-def _quiet():
-    """Silence the C-level chatter of ROSS's dependencies at import (REFPROP probing)."""
-    sys.stdout.flush()
-    saved = os.dup(1), os.dup(2)
-    with open(os.devnull, "w") as null:
-        os.dup2(null.fileno(), 1)
-        os.dup2(null.fileno(), 2)
-        try:
-            yield
-        finally:
-            sys.stdout.flush()
-            os.dup2(saved[0], 1)
-            os.dup2(saved[1], 2)
-            os.close(saved[0])
-            os.close(saved[1])
-
-
 def sommerfeld(w: float) -> float:
     return (D / 2 / C) ** 2 * ETA * (OMEGA / (2 * math.pi)) / (w / (L * D))
 
@@ -202,7 +182,7 @@ def compare_ross(repeats: int, ross: bool, ross_load: bool) -> None:
                      float("nan"), abs(w_h / w_half - 1)))  # fmt: skip
     if ross:
         try:
-            with _quiet():
+            with quiet():
                 from ross.bearings.fluid_flow import FluidFlow
                 from ross.bearings.fluid_flow_coefficients import calculate_oil_film_force
         except Exception as exc:  # any import failure: report it and go on without ROSS
