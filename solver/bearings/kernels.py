@@ -29,7 +29,7 @@ from solver.lubrication.kernels import OK, oil_cross, psor_rb
 
 # re-exported: the status texts of the codes these kernels return
 from solver.lubrication.kernels import STATUS_TEXT as STATUS_TEXT
-from solver.lubrication.oil import BARUS_HOLD
+from solver.lubrication.oil import BARUS_HOLD, cross
 
 # --- bearing mobility ---
 #
@@ -213,6 +213,32 @@ def mobility_cycles(tables, xi_max, scale, c, m, load_x, load_y, w_rel, om, omd,
     converged, 1 film collapse (``residual`` is then the eccentricity ratio
     reached), 2 Newton failure, 3 no repeat; ``where`` the step index of a failure.
     """
+    return _mobility_march(tables, np.zeros((1, 1, 1, 1)), xi_max, 0.0, _NO_OIL, False, scale, c,
+                           m, load_x, load_y, w_rel, om, omd, dt, substeps, eps_max, cap,
+                           orbit_tol, max_cycles, newton_tol, max_newton)  # fmt: skip
+
+
+_NO_OIL = (0.0,) * 8
+"""The oil argument of :func:`_mobility_march` on a fixed viscosity (not read)."""
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _march_residual(with_oil, tables, oil_tables, xi_max, da, oil, p, x, y):
+    """The step residual of :func:`_mobility_march`: :func:`mobility_residual_oil` on the
+    oil's layered map, else :func:`mobility_residual` on the fixed viscosity's."""
+    if with_oil:
+        return mobility_residual_oil(oil_tables, xi_max, da, oil, p, x, y)
+    return mobility_residual(tables, xi_max, p, x, y)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _mobility_march(tables, oil_tables, xi_max, da, oil, with_oil, scale, c, m, load_x, load_y,
+                    w_rel, om, omd, dt, substeps, eps_max, cap, orbit_tol, max_cycles,
+                    newton_tol, max_newton):  # fmt: skip
+    """The fixed-step BDF2 march of :func:`mobility_cycles` and
+    :func:`mobility_cycles_oil`, on the fixed viscosity's map ``tables`` with
+    ``scale = c^2 / (eta R^4)`` or, ``with_oil``, on the oil's ``oil_tables`` (``da``,
+    ``oil``; ``scale`` 0, the oil sets it per step); the other map is not read."""
     n = load_x.size
     n_out = n // substeps
     e_out = np.zeros((n_out, 2))
@@ -248,10 +274,12 @@ def mobility_cycles(tables, xi_max, scale, c, m, load_x, load_y, w_rel, om, omd,
                 if r > cap:
                     x *= cap / r
                     y *= cap / r
-                fx, fy = mobility_residual(tables, xi_max, p, x, y)
+                fx, fy = _march_residual(with_oil, tables, oil_tables, xi_max, da, oil, p, x, y)
                 if fresh:
-                    gx1, gy1 = mobility_residual(tables, xi_max, p, x + h, y)
-                    gx2, gy2 = mobility_residual(tables, xi_max, p, x, y + h)
+                    gx1, gy1 = _march_residual(with_oil, tables, oil_tables, xi_max, da, oil, p,
+                                               x + h, y)  # fmt: skip
+                    gx2, gy2 = _march_residual(with_oil, tables, oil_tables, xi_max, da, oil, p,
+                                               x, y + h)  # fmt: skip
                     j11 = (gx1 - fx) / h
                     j21 = (gy1 - fy) / h
                     j12 = (gx2 - fx) / h
@@ -547,8 +575,6 @@ def mobility_velocity_oil(tables, xi_max, da, oil, ex, ey, wx, wy, w_rel):
 def mobility_velocity_oil_ref(tables, xi_max, da, oil, ex, ey, wx, wy, w_rel):
     """Reference of :func:`mobility_velocity_oil`: :func:`map_interp_ref` on the two
     layers, blended in numpy; the Cross law of solver.lubrication.oil."""
-    from solver.lubrication.oil import cross
-
     eta0, einf, rc, m, thin, radius, clearance, alpha = oil
     v = np.array([-0.5 * w_rel * ey, 0.5 * w_rel * ex])
     wm = math.hypot(wx, wy)
@@ -599,82 +625,13 @@ def mobility_cycles_oil(tables, xi_max, da, oil, c, m, load_x, load_y, w_rel, om
                         substeps, eps_max, cap, orbit_tol, max_cycles, newton_tol,
                         max_newton):  # fmt: skip
     """:func:`mobility_cycles` with the engine's oil (:func:`mobility_velocity_oil`):
-    the same fixed-step BDF2, chord Newton and cycle test; the same returns.
+    the same fixed-step BDF2, chord Newton and cycle test (:func:`_mobility_march`); the
+    same returns.
     Reference: :func:`mobility_cycles` itself, which it equals on a one-layer map
     without shear thinning (``tests/solver/bearings/test_kernels.py``)."""
-    n = load_x.size
-    n_out = n // substeps
-    e_out = np.zeros((n_out, 2))
-    d_out = np.zeros((n_out, 2))
-    prev = np.full((n_out, 2), np.inf)
-    e0x = e0y = e1x = e1y = d0x = d0y = d1x = d1y = 0.0
-    started = False
-    residual = np.inf
-    h = 1e-7
-    for cycle in range(1, max_cycles + 1):
-        for k in range(n):
-            if k % substeps == 0:
-                o = k // substeps
-                e_out[o, 0] = e1x
-                e_out[o, 1] = e1y
-                d_out[o, 0] = d1x
-                d_out[o, 1] = d1y
-            kk = (k + 1) % n
-            a1, a2, b = (4.0 / 3.0, -1.0 / 3.0, 2.0 / 3.0) if started else (1.0, 0.0, 1.0)
-            hx = a1 * e1x + a2 * e0x
-            hy = a1 * e1y + a2 * e0y
-            p = (0.0, c, m, hx, hy, a1 * d1x + a2 * d0x, a1 * d1y + a2 * d0y, b * dt,
-                 load_x[kk], load_y[kk], w_rel[kk], om[kk], omd[kk])  # fmt: skip
-            x = 2.0 * e1x - e0x if started else e1x
-            y = 2.0 * e1y - e0y if started else e1y
-            ok = False
-            fresh = True
-            last = np.inf
-            i11 = i12 = i21 = i22 = 0.0
-            for _ in range(max_newton):
-                r = math.hypot(x, y)
-                if r > cap:
-                    x *= cap / r
-                    y *= cap / r
-                fx, fy = mobility_residual_oil(tables, xi_max, da, oil, p, x, y)
-                if fresh:
-                    gx1, gy1 = mobility_residual_oil(tables, xi_max, da, oil, p, x + h, y)
-                    gx2, gy2 = mobility_residual_oil(tables, xi_max, da, oil, p, x, y + h)
-                    j11 = (gx1 - fx) / h
-                    j21 = (gy1 - fy) / h
-                    j12 = (gx2 - fx) / h
-                    j22 = (gy2 - fy) / h
-                    det = j11 * j22 - j12 * j21
-                    if det == 0.0 or not math.isfinite(det):
-                        break
-                    i11, i12, i21, i22 = j22 / det, -j12 / det, -j21 / det, j11 / det
-                    fresh = False
-                dx = -(i11 * fx + i12 * fy)
-                dy = -(i21 * fx + i22 * fy)
-                x += dx
-                y += dy
-                size = math.hypot(dx, dy)
-                if size < newton_tol:
-                    ok = True
-                    break
-                fresh = size > 0.25 * last
-                last = size
-            if not ok:
-                return e_out, d_out, cycle, residual, 2, k
-            if math.hypot(x, y) > eps_max:
-                return e_out, d_out, cycle, math.hypot(x, y), 1, k
-            e0x, e0y, d0x, d0y = e1x, e1y, d1x, d1y
-            d1x = (x - hx) / p[7]
-            d1y = (y - hy) / p[7]
-            e1x, e1y = x, y
-            started = True
-        residual = 0.0
-        for o in range(n_out):
-            residual = max(residual, abs(e_out[o, 0] - prev[o, 0]), abs(e_out[o, 1] - prev[o, 1]))
-        if residual < orbit_tol:
-            return e_out, d_out, cycle, residual, 0, 0
-        prev[:, :] = e_out
-    return e_out, d_out, max_cycles, residual, 3, 0
+    return _mobility_march(np.zeros((1, 1, 1)), tables, xi_max, da, oil, True, 0.0, c, m, load_x,
+                           load_y, w_rel, om, omd, dt, substeps, eps_max, cap, orbit_tol,
+                           max_cycles, newton_tol, max_newton)  # fmt: skip
 
 
 # --- steady journal ---
