@@ -16,15 +16,21 @@ from dataclasses import replace
 
 import numpy as np
 
-from solver.bearings import bearings_component
+import solver.bearings
+import solver.rings
+import solver.skirt
+from solver.bearings import EngineBearings, bearings_component, default_bearings
+from solver.bearings.journal import JournalBearing, steady_journal
 from solver.components import ComponentResult, CrankTrainState, check_time
 from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
 from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
 from solver.crank_train.pressure import PressureTrace, cylinder_pressure
 from solver.lubrication import oil as lube
-from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError
+from solver.lubrication import reynolds
+from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError, OperatingPoint, Options
+from solver.presets import PAPER_L4, load_preset
 from solver.result import BearingLoadSummary, Geometry, Result
-from solver.rings import rings_component
+from solver.rings import PAPER_L4_RINGS, rings_component
 from solver.skirt import skirt_component
 
 SOLVER_VERSION = "0.7.0"
@@ -239,10 +245,6 @@ def warm(progress: WarmProgress | None = None) -> float:
     numba cache), and the bearings' mobility maps tabulated (or loaded from their
     disk cache), before a worker takes jobs; returns the seconds it took.
     ``progress(n, N, what)`` is called before each of the N stages."""
-    from solver import bearings, rings, skirt
-    from solver.lubrication import reynolds
-    from solver.params import OperatingPoint, Options
-    from solver.presets import PAPER_L4, load_preset
 
     def warm_case() -> None:
         op = OperatingPoint(speed=2000.0 * math.pi / 30.0, pressure=load_preset("full", 2000.0))
@@ -254,15 +256,13 @@ def warm(progress: WarmProgress | None = None) -> float:
         # the same on the engine's oil: its kernels, and its mobility maps tabulated (or
         # loaded) for the bearings' widths
         run_case(Case(oil_engine(PAPER_L4, lube.grade("5W-30")), op, 0.0, warm_options))
-        from solver.bearings.journal import JournalBearing, steady_journal
-
         steady_journal(JournalBearing(0.05, 0.018, 25e-6, 0.01), 300.0, eccentricity_ratio=0.5)
 
     stages: list[tuple[str, Callable[[], None]]] = [
         ("kernels 1 of 4: Reynolds films and cavitation", reynolds.warm),
-        ("kernels 2 of 4: ring pack and blow-by", rings.warm),
-        ("kernels 3 of 4: FD bearing step", bearings.warm),
-        ("kernels 4 of 4: piston skirt", skirt.warm),
+        ("kernels 2 of 4: ring pack and blow-by", solver.rings.warm),
+        ("kernels 3 of 4: FD bearing step", solver.bearings.warm),
+        ("kernels 4 of 4: piston skirt", solver.skirt.warm),
         ("bearing maps (fixed viscosity and oil) and warm cases", warm_case),
     ]
     t0 = time.perf_counter()
@@ -276,9 +276,6 @@ def warm(progress: WarmProgress | None = None) -> float:
 def oil_engine(engine: Engine, oil: lube.Oil) -> Engine:
     """``engine`` with every contact on ``oil``: the skirt, the rings and every bearing
     take their viscosity from it (the components' own fixed viscosities left out)."""
-    from solver.bearings import EngineBearings, default_bearings
-    from solver.rings import PAPER_L4_RINGS
-
     bearings = engine.bearings or default_bearings(engine)
     rings = engine.rings or PAPER_L4_RINGS
     return replace(

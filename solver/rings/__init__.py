@@ -7,6 +7,8 @@ Module map
 model    the ring pack's inputs, its films, friction and the component adapter
          (``rings_component``)
 blowby   the orifice-volume labyrinth of the gas between the rings, solved before the films
+kernels  their numba kernels (the land film, the radial balance and march, the orifice
+         and the labyrinth cycle), each beside its plain reference
 """
 
 from solver.rings.blowby import (
