@@ -36,8 +36,8 @@ from solver.lubrication.oil import BARUS_HOLD, cross
 # Booker's mobility method of solver.bearings.mobility: the map's stretched angle, its
 # periodic Catmull-Rom bicubic interpolation, the squeeze velocity it gives and the
 # fixed-step BDF2 orbit. Plain references: ``map_interp_ref`` (padded numpy tables)
-# and ``mobility_cycles_ref`` (numpy Newton); tests/solver/lubrication/
-# test_kernels_bearings.py holds each pair together.
+# and ``mobility_cycles_ref`` (numpy Newton); tests/solver/bearings/test_kernels.py
+# holds each pair together.
 
 MAP_STRETCH_POWER = 0.5
 """``k = tan(phi_s/2)^MAP_STRETCH_POWER`` of :func:`map_stretch` (part of every
@@ -995,6 +995,28 @@ def bearing_film_solve_oil(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def _newton_parts(ux, uy, dw, de, kmat, dfe):
+    """The Newton matrix of :func:`mobility_newton_parts` and
+    :func:`mobility_newton_parts_oil` from the map's squeeze velocities ``(ux, uy)`` at
+    the load, the load moved by ``dw`` along each axis and the eccentricity ratio moved
+    by ``de``: ``(ok, K, dF/d eps)`` into ``kmat`` and ``dfe``."""
+    a11 = (ux[1] - ux[0]) / dw
+    a21 = (uy[1] - uy[0]) / dw
+    a12 = (ux[2] - ux[0]) / dw
+    a22 = (uy[2] - uy[0]) / dw
+    det = a11 * a22 - a12 * a21
+    if det == 0.0 or not math.isfinite(det):
+        return False, kmat, dfe
+    i11, i12, i21, i22 = a22 / det, -a12 / det, -a21 / det, a11 / det
+    kmat[0, 0], kmat[0, 1], kmat[1, 0], kmat[1, 1] = -i11, -i12, -i21, -i22
+    gx = (ux[3] - ux[0]) / de
+    gy = (uy[3] - uy[0]) / de
+    dfe[0] = i11 * gx + i12 * gy
+    dfe[1] = i21 * gx + i22 * gy
+    return True, kmat, dfe
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def mobility_newton_parts(tables, xi_max, scale, eps_map_max, eps, f_r, f_t):
     """Newton matrix of the FD orbit from the mobility map of the same film, in the
     line-of-centres frame: the map gives ``u = g(W, eps)`` with ``W = -F``, so
@@ -1025,20 +1047,7 @@ def mobility_newton_parts(tables, xi_max, scale, eps_map_max, eps, f_r, f_t):
         ang = gam + map_apply(tables, MAP_TURN, i, j, cxw, cgw)
         ux[n] = mag * math.cos(ang)
         uy[n] = mag * math.sin(ang)
-    a11 = (ux[1] - ux[0]) / dw
-    a21 = (uy[1] - uy[0]) / dw
-    a12 = (ux[2] - ux[0]) / dw
-    a22 = (uy[2] - uy[0]) / dw
-    det = a11 * a22 - a12 * a21
-    if det == 0.0 or not math.isfinite(det):
-        return False, kmat, dfe
-    i11, i12, i21, i22 = a22 / det, -a12 / det, -a21 / det, a11 / det
-    kmat[0, 0], kmat[0, 1], kmat[1, 0], kmat[1, 1] = -i11, -i12, -i21, -i22
-    gx = (ux[3] - ux[0]) / de
-    gy = (uy[3] - uy[0]) / de
-    dfe[0] = i11 * gx + i12 * gy
-    dfe[1] = i21 * gx + i22 * gy
-    return True, kmat, dfe
+    return _newton_parts(ux, uy, dw, de, kmat, dfe)
 
 
 def mobility_newton_parts_ref(tables, xi_max, scale, eps_map_max, eps, f_r, f_t):
@@ -1098,20 +1107,7 @@ def mobility_newton_parts_oil(tables, da, xi_max, scale, eps_map_max, eps, f_r, 
         ang = gam + oil_map_apply(tables, MAP_TURN, ia, ib, wa, i, j, cxw, cgw)
         ux[n] = mag * math.cos(ang)
         uy[n] = mag * math.sin(ang)
-    a11 = (ux[1] - ux[0]) / dw
-    a21 = (uy[1] - uy[0]) / dw
-    a12 = (ux[2] - ux[0]) / dw
-    a22 = (uy[2] - uy[0]) / dw
-    det = a11 * a22 - a12 * a21
-    if det == 0.0 or not math.isfinite(det):
-        return False, kmat, dfe
-    i11, i12, i21, i22 = a22 / det, -a12 / det, -a21 / det, a11 / det
-    kmat[0, 0], kmat[0, 1], kmat[1, 0], kmat[1, 1] = -i11, -i12, -i21, -i22
-    gx = (ux[3] - ux[0]) / de
-    gy = (uy[3] - uy[0]) / de
-    dfe[0] = i11 * gx + i12 * gy
-    dfe[1] = i21 * gx + i22 * gy
-    return True, kmat, dfe
+    return _newton_parts(ux, uy, dw, de, kmat, dfe)
 
 
 @njit(cache=True, nogil=True, error_model="numpy")

@@ -40,8 +40,8 @@ from solver.lubrication.kernels import (
 # ``ring_table_ref`` (the table read), ``ring_march_ref`` (the march, on any land
 # model); the land film itself is :func:`solver.rings.land_film` through
 # solver.lubrication.reynolds with the exact roughness functions (it needs the film
-# assembly, which lives above this module). tests/solver/lubrication/
-# test_kernels_rings.py holds each pair together.
+# assembly, which lives above this module). tests/solver/rings/test_kernels.py holds
+# each pair together.
 
 (
     RING_PHI_Z, RING_PHI_S, RING_F1, RING_SLOPE, RING_PHI_F, RING_PHI_FS, RING_PHI_FP,
