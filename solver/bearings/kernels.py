@@ -13,9 +13,11 @@ against (the FD film's is :meth:`solver.bearings.film.BearingFilm.solve`, throug
 The generic kernels (red-black PSOR, the oil's Cross law) and the status codes come
 from :mod:`solver.lubrication.kernels`.
 
-numba's cache keys each kernel on this file alone: a change here recompiles these
-kernels only, and a change to a generic kernel they call is not seen by their cache
-(``make warm`` after clearing ``__pycache__``, or touching this file, rebuilds them).
+numba's cache keys each kernel on the source of this file alone: a change here
+recompiles these kernels only, and a change to a generic kernel they call would not be
+seen by their cache. :data:`GENERIC_SOURCE` holds a hash of the generic kernels' source in
+this file, so that such a change makes ``tests/solver/test_kernel_caches.py`` fail until it
+is updated here, which rebuilds this cache.
 """
 
 from __future__ import annotations
@@ -30,6 +32,11 @@ from solver.lubrication.kernels import OK, oil_cross, psor_rb
 # re-exported: the status texts of the codes these kernels return
 from solver.lubrication.kernels import STATUS_TEXT as STATUS_TEXT
 from solver.lubrication.oil import BARUS_HOLD, cross
+
+GENERIC_SOURCE = "3c1a79ee2f1d3087de08b587c1656287d2102b79118db0770e09562e2af1a38b"
+"""sha256 of the source of the :mod:`solver.lubrication.kernels` kernels (and their
+constants) that these kernels call, as ``tests/solver/test_kernel_caches.py`` computes
+it: part of this file, so that a change there rebuilds this file's numba cache."""
 
 # --- bearing mobility ---
 #

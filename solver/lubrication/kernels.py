@@ -37,9 +37,11 @@ sections headed ``# --- name ---``, each with its references and a test file:
 The ring pack's and the bearings' kernels live in their packages
 (:mod:`solver.rings.kernels`, :mod:`solver.bearings.kernels`), each a numba cache of
 its own: a change there recompiles only that package's kernels. numba keys a cached
-kernel on its own file, so a change here is not seen by the caches of the kernels
-there that call it (``tridiag_solve``, ``lcp_tridiag``, ``mass_conserving_tridiag``,
-``psor_rb``, ``oil_cross``): touch their file, or clear the cache, with it.
+kernel on its own file, so a change here would not be seen by the caches of the
+kernels there that call it (``tridiag_solve``, ``lcp_tridiag``,
+``mass_conserving_tridiag``, ``psor_rb``, ``oil_cross``): their ``GENERIC_SOURCE``
+holds the source they call, and ``tests/solver/test_kernel_caches.py`` fails until it is
+updated with a change here.
 
 Status codes returned by the kernels (the Python layer turns every non-zero code
 into an exception): 0 converged, 1 iteration limit, 2 singular or non-finite

@@ -12,9 +12,11 @@ needs the film assembly of :mod:`solver.lubrication.reynolds`);
 The generic kernels (tridiagonal, active-set LCP, mass-conserving cavitation, the oil's
 Cross law) come from :mod:`solver.lubrication.kernels`; the status codes are theirs.
 
-numba's cache keys each kernel on this file alone: a change here recompiles these
-kernels only, and a change to a generic kernel they call is not seen by their cache
-(``make warm`` after clearing ``__pycache__``, or touching this file, rebuilds them).
+numba's cache keys each kernel on the source of this file alone: a change here
+recompiles these kernels only, and a change to a generic kernel they call would not be
+seen by their cache. :data:`GENERIC_SOURCE` holds a hash of the generic kernels' source in
+this file, so that such a change makes ``tests/solver/test_kernel_caches.py`` fail until it
+is updated here, which rebuilds this cache.
 """
 
 from __future__ import annotations
@@ -31,6 +33,11 @@ from solver.lubrication.kernels import (
     oil_cross,
     tridiag_solve,
 )
+
+GENERIC_SOURCE = "544021a243a4c59e6c6d19661bf15c6a9dc9b4416392989d2d2d0cbdbc0221bc"
+"""sha256 of the source of the :mod:`solver.lubrication.kernels` kernels (and their
+constants) that these kernels call, as ``tests/solver/test_kernel_caches.py`` computes
+it: part of this file, so that a change there rebuilds this file's numba cache."""
 
 # --- ring pack ---
 #
