@@ -13,6 +13,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from solver.crank_train.kinematics import crank_geometry
+from solver.crank_train.pressure import cylinder_pressure
 from solver.params import (
     Combustion,
     Crankshaft,
@@ -206,9 +208,6 @@ def defaults_markdown(table: tuple[Default, ...] = DEFAULTS) -> str:
 
 def load_presets_markdown(engine: Engine = PAPER_L4) -> str:
     """The load presets with the peak, its angle and the IMEP they give at zero offset."""
-    from solver.crank_train.kinematics import crank_geometry
-    from solver.crank_train.pressure import cylinder_pressure
-
     geom = crank_geometry(engine.crank_train, 0.0)
     theta = np.radians(np.arange(0.0, 720.0, 0.5))
     rows = [
