@@ -132,7 +132,7 @@ class Result:
     components_unavailable: tuple[str, ...] = ()
     """Components asked for that this solver version does not have yet."""
     pressure_info: Mapping[str, float] = field(default_factory=dict)
-    """Figures of the pressure trace (:class:`solver.pressure.PressureTrace`):
+    """Figures of the pressure trace (:class:`solver.crank_train.pressure.PressureTrace`):
     ``peak_pressure`` [Pa], ``peak_deg_atdc``, ``imep`` [Pa], and of a synthetic cycle
     ``fuel_energy`` [J], ``start_deg_atdc``, ``duration_deg``."""
     convergence: Mapping[str, float] = field(default_factory=dict)

@@ -28,7 +28,7 @@ moment ``M`` about the pin (counter-clockwise seen with ``x`` to the right and
     F = s  sum (p + P_c) cos(th) dA         M = -s sum (p + P_c) (a - z) cos(th) dA
 
 Friction on the skirt along ``+z`` (towards the crank, the sense of
-``skirt_friction`` in :func:`solver.dynamics.cylinder_forces`): the Patir–Cheng
+``skirt_friction`` in :func:`solver.crank_train.dynamics.cylinder_forces`): the Patir–Cheng
 shear stress of :func:`solver.lubrication.reynolds.shear_stress` on the skirt,
 which moves at ``+dY/dt`` relative to the liner, plus boundary friction
 ``-mu_f P_c sign(dY/dt)``; its moment about the pin has the arm
@@ -55,7 +55,7 @@ The paper's printed Eq. 4 is this system with ``e_t, e_b -> -e_t, -e_b`` and
 pushing the skirt away) count towards the anti-thrust side, while its moment
 (Eq. 13), ``C_p``, ``C_g`` and ``beta`` keep our senses. ``F_gas`` pushes towards
 the crank, ``F_pis,y = -m_pis Y''``, ``F_pin,y = -m_pin Y''``; ``beta > 0`` leans
-the rod to thrust (:mod:`solver.kinematics`). The mirror and zero-load tests of
+the rod to thrust (:mod:`solver.crank_train.kinematics`). The mirror and zero-load tests of
 ``tests/solver/test_skirt.py`` hold these signs.
 
 Time integration: BDF2 (backward Euler on the very first step), implicit. At
@@ -1685,7 +1685,7 @@ def with_small_end(params: SkirtParams, state: CrankTrainState) -> SkirtParams:
     The two-mass rod (docs/model.md §Gas and inertia forces) puts ``m_rod,rec`` at the
     small end, which moves with the pin, up and down and sideways: its inertia
     ``-m_rod,rec Y''`` is in the rod's axial push, as in
-    :func:`solver.dynamics.cylinder_forces` (so the lateral load the skirt carries is
+    :func:`solver.crank_train.dynamics.cylinder_forces` (so the lateral load the skirt carries is
     the case's side force ``(F_gas + F_f - m_rec Y'') tan(beta)``), and its mass in
     the pin's lateral inertia. The paper's Eq. 4 writes the piston and
     pin alone; leaving the small end out would drive the skirt with a side force that

@@ -14,7 +14,7 @@ from api.schemas.engine import EngineSchema
 from api.schemas.operating_point import CombustionSchema
 from api.schemas.units import _validation_error
 from solver.params import InputError
-from solver.pressure import T as PRESSURE
+from solver.crank_train.pressure import T as PRESSURE
 
 
 def _case_table() -> dict[str, ApiField]:

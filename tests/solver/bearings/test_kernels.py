@@ -1,4 +1,4 @@
-"""The bearing-mobility kernels of ``solver/lubrication/kernels.py`` against their plain
+"""The bearings kernels of ``solver/bearings/kernels.py`` against their plain
 references.
 
 Tolerances: the interpolation is the same Catmull-Rom arithmetic as the padded numpy
@@ -17,9 +17,9 @@ import math
 import numpy as np
 import pytest
 
-from solver import mobility as mob
 from solver.bearings import PAPER_L4_BEARINGS, BearingDuty, BearingFilm, BearingNumerics
-from solver.lubrication import kernels as k
+from solver.bearings import kernels as k
+from solver.bearings import mobility as mob
 
 MAIN = PAPER_L4_BEARINGS.mains[0]
 W_CRANK = 2000.0 * math.pi / 30.0
@@ -150,7 +150,7 @@ def test_the_fd_step_kernel_follows_its_reference_over_an_orbit():
     step and by its numpy reference on the film of solver.lubrication.reynolds: the
     same steps and solves (the two differ by round-off, below the Newton tolerance
     1e-4 that ends each step), the same orbit to 1e-6."""
-    from solver.bearings import _fd_orbit, bearing_duties
+    from solver.bearings.model import _fd_orbit, bearing_duties
     from solver.case import crank_train_state
     from tests.solver.conftest import full_load_case
 
@@ -186,7 +186,7 @@ def _barus_ref(q, alpha):
 @pytest.mark.parametrize("alpha", [0.0, 15e-9])
 def test_the_oil_film_kernel_is_the_reference_film_with_the_oils_conductances(eps, u_r, u_t, alpha):
     """The oil's film kernel against the reference film: the Cross law's conductances
-    (:func:`~solver.lubrication.kernels.bearing_conductances`) in
+    (:func:`~solver.bearings.kernels.bearing_conductances`) in
     solver.lubrication.reynolds, the same reduced pressure; Barus's pressure, its forces
     and peak from it; the Couette integral and side flow of ``BearingFilm.oil_integrals``."""
     from solver.lubrication import reynolds as rey
