@@ -24,8 +24,8 @@ from solver.bearings.journal import JournalBearing, steady_journal
 from solver.components import ComponentResult, CrankTrainState, check_time
 from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
 from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
-from solver.extras import CaseOil
 from solver.crank_train.pressure import PressureTrace, cylinder_pressure
+from solver.extras import CaseOil
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds
 from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError, OperatingPoint, Options

@@ -13,8 +13,8 @@ from api.schemas.components import ConrodFilmSchema, MainFilmSchema
 from api.schemas.engine import EngineSchema
 from api.schemas.operating_point import CombustionSchema
 from api.schemas.units import _validation_error
-from solver.params import InputError
 from solver.crank_train.pressure import T as PRESSURE
+from solver.params import InputError
 
 
 def _case_table() -> dict[str, ApiField]:

@@ -18,12 +18,12 @@ from api.export import CASE_FIELDS, STEADY_FIELDS, api_error, fields_of, section
 from api.schemas import OilSchema, RingsSchema, SkirtSchema
 from api.schemas.paths import CASE_TABLE, describe_input_error
 from solver import extras as sx
-from solver.errors import InputError
 from solver.crank_train.kinematics import crank_geometry
+from solver.crank_train.pressure import cylinder_pressure, measured_spline
+from solver.errors import InputError
 from solver.lubrication import oil as lube
 from solver.params import Combustion, MeasuredPressure, PeakTarget, SyntheticPressure
 from solver.presets import PAPER_L4, load_preset
-from solver.crank_train.pressure import cylinder_pressure, measured_spline
 from solver.result import SERIES
 from solver.skirt import PAPER_L4_SKIRT
 
