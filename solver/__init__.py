@@ -8,12 +8,13 @@ Module map
 params      frozen SI inputs: engine, operating point, case, options
 presets     the built-in engine ``paper-l4-1.5``, the load presets, the defaults table
 paper       the paper's published Tables 2 and 3, which the validation holds us against
-crank_train kinematics, cylinder pressure, gas and inertia forces, bearing loads
+crank_train kinematics, cylinder pressure, gas and inertia forces, bearing loads, the
+            state of a case's crank train that every component starts from
 components  the contract between the crank train and the lubricated components; the
             cooperative time limit of a solve (``time_limit``, ``TimeLimitExceeded``)
 errors      the solver's errors, one hierarchy: InputError (solver path, SI value and
             limits), ConvergenceError, ...
-skirt       piston skirt: secondary motion in mixed lubrication, slap
+skirt       piston skirt: secondary motion in mixed lubrication, slap, the liner's oil
 rings       ring pack: per-ring 1-D films, radial balance, friction, the blow-by labyrinth
 bearings    con-rod and main bearings: FD orbits, Booker's mobility method and its maps,
             the steady journal bearing

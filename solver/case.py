@@ -23,12 +23,12 @@ from solver.bearings import EngineBearings, bearings_component, default_bearings
 from solver.bearings.journal import JournalBearing, steady_journal
 from solver.components import ComponentResult, CrankTrainState, check_time
 from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
-from solver.crank_train.kinematics import crank_geometry, cylinder_volume, kinematics
-from solver.crank_train.pressure import PressureTrace, cylinder_pressure
+from solver.crank_train.kinematics import cylinder_volume
+from solver.crank_train.state import crank_train_state
 from solver.extras import CaseOil
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds
-from solver.params import KNOWN_COMPONENTS, Case, Engine, InputError, OperatingPoint, Options
+from solver.params import KNOWN_COMPONENTS, Case, Engine, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import PAPER_L4_RINGS, rings_component
@@ -50,51 +50,6 @@ rings first (their friction is in the skirt's axial balance, and the film their
 oil-control ring leaves feeds the skirt's up-strokes), then the skirt, then the
 bearings under the loads both frictions give. A component registers here when it is
 built; its name then joins :data:`solver.params.BUILT_COMPONENTS`."""
-
-
-def crank_angles(step_deg: float, n_cylinders: int = 4) -> np.ndarray:
-    """Crank angles [deg] over one cycle, 0 up to but not including 720.
-
-    The step must divide the firing interval ``720/n_cylinders`` so that every
-    cylinder's cycle falls on the same grid (main-bearing loads).
-    """
-    interval = 720.0 / n_cylinders
-    per_interval = round(interval / step_deg) if step_deg > 0 else 0
-    if not (
-        math.isfinite(step_deg)
-        and 0.05 <= step_deg <= 10.0
-        and abs(per_interval * step_deg - interval) <= 1e-9 * interval
-    ):
-        raise InputError(
-            "options.crank_step_deg", step_deg, f"in [0.05, 10] and dividing {interval:g} deg"
-        )
-    return step_deg * np.arange(per_interval * n_cylinders)
-
-
-def crank_train_state(case: Case) -> tuple[CrankTrainState, PressureTrace]:
-    """The crank train of a case, without skirt friction: what every component gets."""
-    engine, op = case.engine, case.operating_point
-    if not (math.isfinite(op.speed) and op.speed > 0.0):
-        raise InputError("operating_point.speed", op.speed, "> 0", unit="rad/s")
-    train = engine.crank_train
-    geom = crank_geometry(train, case.crank_offset)
-    deg = crank_angles(case.options.crank_step_deg, engine.crankshaft.n_cylinders)
-    theta = np.radians(deg)
-    kin = kinematics(geom, theta, op.speed)
-    trace = cylinder_pressure(op.pressure, geom, theta)
-    forces = cylinder_forces(geom, kin, engine.masses, trace.p, train.crankcase_pressure)
-    mains = main_bearing_loads(geom, engine.masses, engine.crankshaft, theta, op.speed, forces)
-    state = CrankTrainState(
-        crank_deg=deg,
-        geom=geom,
-        kin=kin,
-        pressure=trace.p,
-        crankcase_pressure=train.crankcase_pressure,
-        forces=forces,
-        mains=mains,
-        engine=engine,
-    )
-    return state, trace
 
 
 def oil_summary(case: Case) -> CaseOil | None:

@@ -21,8 +21,8 @@ from api.schemas.engine import EngineInput
 from api.schemas.operating_point import OperatingPointSchema
 from api.schemas.paths import input_validation_error
 from api.schemas.units import DEFAULT_ENGINE, _clean, _limit_error
-from solver.case import crank_angles
 from solver.crank_train.kinematics import crank_geometry
+from solver.crank_train.state import crank_angles
 from solver.params import (
     BUILT_COMPONENTS,
     KNOWN_COMPONENTS,

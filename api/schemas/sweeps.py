@@ -30,9 +30,9 @@ from api.schemas.paths import describe_input_error
 from api.schemas.responses import CaseStatus
 from api.schemas.summary import Fmep, PowerLoss
 from api.schemas.units import DEFAULT_ENGINE
-from solver.case import crank_angles
 from solver.crank_train.kinematics import crank_geometry
 from solver.crank_train.pressure import cylinder_pressure
+from solver.crank_train.state import crank_angles
 from solver.params import ImepTarget, InputError, SyntheticPressure
 
 MAX_SWEEP_CELLS = 400

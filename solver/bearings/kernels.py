@@ -33,7 +33,7 @@ from solver.lubrication.kernels import OK, oil_cross, psor_rb
 from solver.lubrication.kernels import STATUS_TEXT as STATUS_TEXT
 from solver.lubrication.oil import BARUS_HOLD, cross
 
-GENERIC_SOURCE = "ab8fdd28f7e3a477774535a821155afe63489119f426e6e246e704f0549fc359"
+GENERIC_SOURCE = "bf062f87c7b5063f9b4aa519690f5821ce63c90772765042febb9b9e8aac39af"
 """sha256 of the source of the :mod:`solver.lubrication.kernels` kernels (and their
 constants) that these kernels call, as ``tests/solver/test_kernel_caches.py`` computes
 it: part of this file, so that a change there rebuilds this file's numba cache."""

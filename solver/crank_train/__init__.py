@@ -7,6 +7,8 @@ Module map
 kinematics  piston and rod kinematics with crank and pin offset, dead centres, feasibility
 pressure    cylinder pressure: measured trace (periodic spline) or single-zone Wiebe model
 dynamics    gas and inertia forces, side force, rod force, con-rod and main-bearing loads
+state       a case's crank angles and its crank-train state (``crank_train_state``), what
+            every component starts from (not imported here: it needs solver.components)
 """
 
 from solver.crank_train.dynamics import (

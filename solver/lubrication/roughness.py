@@ -554,7 +554,7 @@ PC_GAMMAS: tuple[float, ...] = tuple(sorted(PATIR_CHENG))
 _LN_GAMMAS = np.log(np.array(PC_GAMMAS))
 
 
-def _gamma_weights(gamma: float) -> list[tuple[PatirChengRow, float]]:
+def gamma_weights(gamma: float) -> list[tuple[PatirChengRow, float]]:
     """Rows and weights for ``gamma``: linear interpolation in ln(gamma) of the values.
 
     The *factor values* of the two bracketing rows are blended, not the coefficients
@@ -580,7 +580,7 @@ def _gamma_weights(gamma: float) -> list[tuple[PatirChengRow, float]]:
 
 def _blend(gamma: float, H: Array, fit) -> Array:
     out = np.zeros_like(H)
-    for row, w in _gamma_weights(gamma):
+    for row, w in gamma_weights(gamma):
         out = out + w * fit(row, H)
     return out
 

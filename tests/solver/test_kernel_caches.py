@@ -49,7 +49,9 @@ def generic_source_hash(module_name: str) -> tuple[str, list[str]]:
     return hashlib.sha256(text.encode()).hexdigest(), sorted(found)
 
 
-@pytest.mark.parametrize("module_name", ["solver.rings.kernels", "solver.bearings.kernels"])
+@pytest.mark.parametrize(
+    "module_name", ["solver.rings.kernels", "solver.bearings.kernels", "solver.skirt.kernels"]
+)
 def test_a_package_kernels_hash_of_the_generic_kernels_it_calls_is_current(
     module_name: str,
 ) -> None:

@@ -3,7 +3,7 @@
 Two speeds (1500 and 4000 rpm), three offsets (0, 15, 25 mm), full load at both and
 part load at 1500 rpm, every component, mobility bearings (within 0.3 % of FD on the
 con-rod film and 0.02 % on the torque, README "Engine bearings"), 2 deg crank step
-(the skirt at 2 deg is within 1 % of 1 deg, tests/solver/test_skirt.py). What the
+(the skirt at 2 deg is within 1 % of 1 deg, tests/solver/skirt/test_skirt.py). What the
 paper concludes, held as orderings, which the step and the method do not move:
 
 * the skirt loss falls with the offset at low speed and part load (its Table 3: 35 %

@@ -56,7 +56,7 @@ pushing the skirt away) count towards the anti-thrust side, while its moment
 (Eq. 13), ``C_p``, ``C_g`` and ``beta`` keep our senses. ``F_gas`` pushes towards
 the crank, ``F_pis,y = -m_pis Y''``, ``F_pin,y = -m_pin Y''``; ``beta > 0`` leans
 the rod to thrust (:mod:`solver.crank_train.kinematics`). The mirror and zero-load tests of
-``tests/solver/test_skirt.py`` hold these signs.
+``tests/solver/skirt/test_skirt.py`` hold these signs.
 
 Time integration: BDF2 (backward Euler on the very first step), implicit. At
 each crank step Newton on the eccentricity velocities (:class:`_Stepper`): the
@@ -91,13 +91,14 @@ from typing import Literal
 import numpy as np
 
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState, check_time
+from solver.crank_train.state import crank_train_state
 from solver.extras import FilmOil, FixedViscosity, SkirtExtras, Span
-from solver.lubrication import kernels as kern
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
-from solver.params import InputError, OilEffects
-from solver.presets import PAPER_L4, Default
+from solver.params import Case, InputError, OilEffects, OperatingPoint, Options
+from solver.presets import PAPER_L4, Default, load_preset
+from solver.skirt import kernels as kern
 
 __all__ = [
     "PAPER_L4_SKIRT",
@@ -279,7 +280,7 @@ class Lubricant:
 
     viscosity : dynamic viscosity at the liner temperature [Pa s]
     film : ``"mass_conserving"``: the Elrod–Adams film of
-        :func:`solver.lubrication.kernels.skirt_mc_solve`, a film fraction carried
+        :func:`solver.skirt.kernels.skirt_mc_solve`, a film fraction carried
         from step to step, fed at the leading edge by the oil on the liner
         (:class:`_LinerOil`): below the skirt the film ``lower_liner_film`` that the
         oil thrown off the crank keeps there, above it the film the oil-control ring
@@ -671,7 +672,7 @@ class _Timer:
 class _Land:
     """A land's grid and the parts of its film that do not move; the film, the
     PSOR solve and the integrals are the compiled kernels of
-    :mod:`solver.lubrication.kernels` (``skirt_film``, ``psor_rb``,
+    :mod:`solver.skirt.kernels` (``skirt_film``, ``skirt_psor``,
     ``skirt_forces``, ``skirt_jacobian``)."""
 
     def __init__(
@@ -871,7 +872,7 @@ class _Land:
         return out
 
     def _solve_mc(self, out: _Eval, st: np.ndarray, warm: bool, p_ref: float, dt: float):
-        """The mass-conserving film (:func:`solver.lubrication.kernels.skirt_mc_solve`)
+        """The mass-conserving film (:func:`solver.skirt.kernels.skirt_mc_solve`)
         from the last evaluation's pressure and fraction; ``out.fill`` becomes the
         fraction (the shear and the Jacobian read it there), the squeeze rate zero
         (the film's storage term carries it, through the gap)."""
@@ -908,7 +909,7 @@ class _Land:
         """d(F, M, F_f, M_f)/d(v_t, v_b, e_t, e_b), shape (4, 4).
 
         The fluid part by superposition on the cavitated set of ``ev``
-        (:func:`solver.lubrication.kernels.skirt_jacobian`): unit inputs for the two
+        (:func:`solver.skirt.kernels.skirt_jacobian`): unit inputs for the two
         squeeze velocities and, for the two eccentricities, the change of the
         discrete equation with the gap at the present pressure (conductances
         ``h^3``, Couette content ``h_T``, the squeeze factor ``dh_T/dh``; the flow
@@ -1780,10 +1781,6 @@ def with_changes(params: SkirtParams, **changes) -> SkirtParams:
 
 def warm() -> None:
     """Compile (or load from numba's cache) the skirt's kernels: one small case."""
-    from solver.case import crank_train_state
-    from solver.params import Case, OperatingPoint, Options
-    from solver.presets import load_preset
-
     op = OperatingPoint(2000.0 * math.pi / 30.0, load_preset("full", 2000.0))
     case = Case(PAPER_L4, op, 0.0, Options(crank_step_deg=10.0, components=()))
     numerics = SkirtNumerics(8, 8, warmup_step_deg=20.0, warmup_tail_deg=90.0)

@@ -1,5 +1,4 @@
-"""The piston skirt's kernels (solver.lubrication.kernels, section "piston skirt")
-against their plain references.
+"""The piston skirt's kernels (solver.skirt.kernels) against their plain references.
 
 Tolerances and why:
 
@@ -20,10 +19,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from solver.lubrication import kernels as kern
 from solver.lubrication import roughness as rough
-from solver.skirt import _H_CONTACT, _H_FS, H_FLOOR, PAPER_L4_SKIRT, SkirtNumerics, _Model
+from solver.skirt import H_FLOOR, PAPER_L4_SKIRT, SkirtNumerics
+from solver.skirt import kernels as kern
 from solver.skirt import with_changes as skirt_with_changes
+from solver.skirt.model import _H_CONTACT, _H_FS, _Model
 
 GAMMAS = (1.0 / 3.0, 1.0, 2.0, 9.0)  # 2: a blend of the rows 1 and 3
 

@@ -213,7 +213,7 @@ def test_steady_sliding_forces_equal_the_kernels(e_t, e_b, speed):
 def test_the_superposition_jacobian_matches_finite_differences():
     """The check of the Newton Jacobian: squeeze columns exact on a fixed set; the
     eccentricity columns leave out the flow factors' slopes (a few per cent)."""
-    from solver.skirt import _Model
+    from solver.skirt.model import _Model
 
     model = _Model(PAPER_L4_SKIRT, SkirtNumerics(reynolds_rtol=1e-12), 0.0)
     land = model.lands[0]
