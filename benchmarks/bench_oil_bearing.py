@@ -294,11 +294,14 @@ def full_case(repeats: int, before: str | None) -> None:
                 wall[key].append(time.perf_counter() - t0)
                 cpu[key].append(time.process_time() - c0)
         a, b = statistics.median(wall["fixed"]), statistics.median(wall["oil"])
-        ca, cb = statistics.median(cpu["fixed"]), statistics.median(cpu["oil"])
+        ca, cb = min(cpu["fixed"]), min(cpu["oil"])
         b_fd = b if method == "fd" else b_fd
+        # the best CPU time of each: this machine's speed drifts by tens of per cent
+        # between runs of the same solve (shared hardware), and the least is the solve's
         print(f"\nFull case, every component, {method} bearings: fixed viscosities {a:.2f} s, "
-              f"on {OIL.name} (every effect) {b:.2f} s: {b / a - 1:+.0%}; CPU {ca:.2f} s "
-              f"against {cb:.2f} s: {cb / ca - 1:+.0%} (median of {repeats})")  # fmt: skip
+              f"on {OIL.name} (every effect) {b:.2f} s: {b / a - 1:+.0%} (median of "
+              f"{repeats}); best CPU {ca:.2f} s against {cb:.2f} s: "
+              f"{cb / ca - 1:+.0%}")  # fmt: skip
     if before and b_fd is not None:
         env = dict(os.environ, PYTHONPATH=before)
         out = subprocess.run([sys.executable, "-c", _CASE_TIMER, str(repeats)], env=env,

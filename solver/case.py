@@ -1,10 +1,10 @@
 """``run_case``: the one entry point the workers call (docs/model.md §What a case returns).
 
 The crank train is always solved: kinematics, pressure, forces, bearing loads.
-Lubricated components (skirt, rings, bearings) register here as they are built
-(:data:`solver.params.BUILT_COMPONENTS`); asked-for components that this version
-does not have are listed in ``Result.components_unavailable`` and their outputs
-are absent.
+Each lubricated component (skirt, rings, bearings) is a
+:class:`~solver.components.ComponentSolver` registered in :data:`COMPONENT_SOLVERS`;
+asked-for components that this version does not have would be listed in
+``Result.components_unavailable`` (every known one is built).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import solver.rings
 import solver.skirt
 from solver.bearings import EngineBearings, bearings_component, default_bearings
 from solver.bearings.journal import JournalBearing, steady_journal
-from solver.components import ComponentResult, CrankTrainState, check_time
+from solver.components import ComponentResult, ComponentSolver, check_time
 from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
 from solver.crank_train.kinematics import cylinder_volume
 from solver.crank_train.state import crank_train_state
@@ -38,8 +38,6 @@ SOLVER_VERSION = "0.7.0"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
-ComponentSolver = Callable[[CrankTrainState, Case], ComponentResult]
-
 COMPONENT_SOLVERS: dict[str, ComponentSolver] = {
     "rings": rings_component,
     "skirt": skirt_component,
@@ -48,8 +46,7 @@ COMPONENT_SOLVERS: dict[str, ComponentSolver] = {
 """The lubricated components this version solves, in the order they are solved: the
 rings first (their friction is in the skirt's axial balance, and the film their
 oil-control ring leaves feeds the skirt's up-strokes), then the skirt, then the
-bearings under the loads both frictions give. A component registers here when it is
-built; its name then joins :data:`solver.params.BUILT_COMPONENTS`."""
+bearings under the loads both frictions give."""
 
 
 def oil_summary(case: Case) -> CaseOil | None:

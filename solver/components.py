@@ -1,12 +1,12 @@
 """The contract between the crank-train solve and the lubricated components.
 
 ``run_case`` solves the crank train first and hands every component the same
-:class:`CrankTrainState`. A component (skirt, rings, bearings) is a pure function
-``component(state: CrankTrainState, case: Case) -> ComponentResult``
+:class:`CrankTrainState`. A component (skirt, rings, bearings) is a pure function,
+a :class:`ComponentSolver` ``(state, case) -> ComponentResult``
 (``solver.case.COMPONENT_SOLVERS``: ``rings_component``, ``skirt_component``,
 ``bearings_component``); it reads its own parameters from ``case.engine`` (or the
-paper engine's), what ``case.options`` says of it (the bearing method, the oil effects;
-every other numeric at its defaults) and the oil from the engine and the operating
+paper engine's), its numerics from ``case.options`` (its own ``*_numerics``, the
+bearing method, the oil effects) and the oil from the engine and the operating
 point, and calls its own ``solve_*`` on them. ``run_case`` collects the results, so a
 component never touches another's state or the result export; what one component gives
 the next (the rings' friction and oil film to the skirt) travels in the state.
@@ -23,6 +23,7 @@ import time
 from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
@@ -33,7 +34,7 @@ from solver.crank_train.kinematics import CrankGeometry, Kinematics
 from solver.errors import ConvergenceError as ConvergenceError
 from solver.errors import TimeLimitExceeded
 from solver.extras import Extras
-from solver.params import Engine
+from solver.params import Case, Engine
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,16 @@ class CrankTrainState:
     def cycle_time(self) -> float:
         """Duration of one 720 deg cycle [s]."""
         return 4.0 * np.pi / self.kin.omega
+
+
+class ComponentSolver(Protocol):
+    """A lubricated component as :func:`solver.case.run_case` calls it: the crank
+    train's state and the case in, its :class:`ComponentResult` out; it reads its own
+    inputs from ``case.engine`` and its numerics from ``case.options``
+    (``skirt_numerics``, ``ring_numerics``, ``bearing_numerics``, ``bearing_method``,
+    ``oil_effects``)."""
+
+    def __call__(self, state: CrankTrainState, case: Case, /) -> ComponentResult: ...
 
 
 @dataclass(frozen=True)

@@ -22,21 +22,16 @@ from typing import TYPE_CHECKING, Literal
 # re-exported: every input check imports it from here (solver.errors holds the hierarchy)
 from solver.errors import InputError as InputError
 
-if TYPE_CHECKING:
-    from solver.bearings import EngineBearings
+if TYPE_CHECKING:  # the components' own inputs: their packages import this module
+    from solver.bearings import BearingNumerics, EngineBearings
     from solver.lubrication.oil import Oil, Temperatures
-    from solver.rings import RingPack
-    from solver.skirt import SkirtParams
+    from solver.rings import RingNumerics, RingPack
+    from solver.skirt import SkirtNumerics, SkirtParams
 
 Component = Literal["skirt", "rings", "bearings"]
 KNOWN_COMPONENTS: tuple[Component, ...] = ("skirt", "rings", "bearings")
 """The lubricated components, in their canonical (reporting) order; this version solves
 every one of them (``solver.case.COMPONENT_SOLVERS``)."""
-BUILT_COMPONENTS: tuple[Component, ...] = KNOWN_COMPONENTS
-"""Once the components still being built; every one is now. An alias of
-:data:`KNOWN_COMPONENTS` kept while ``api/schemas.py`` imports it (issue 17): remove it
-there, and with it the summary's ``components_unavailable``, which no request the API
-validates can set."""
 
 
 @dataclass(frozen=True)
@@ -282,13 +277,18 @@ class OilEffects:
 
 @dataclass(frozen=True)
 class Options:
-    """Numerics of a case: crank step [deg], components to solve, bearing method, and
-    the parts of the oil model used (:class:`OilEffects`)."""
+    """Numerics of a case: crank step [deg], components to solve, bearing method, the
+    parts of the oil model used (:class:`OilEffects`) and each component's own
+    numerics (``None``: that component's defaults; the bearings' method is
+    ``bearing_method`` whatever ``bearing_numerics`` says)."""
 
     crank_step_deg: float = 1.0
     components: tuple[Component, ...] = KNOWN_COMPONENTS
     bearing_method: BearingMethod = "fd"
     oil_effects: OilEffects = field(default_factory=OilEffects)
+    skirt_numerics: SkirtNumerics | None = None
+    ring_numerics: RingNumerics | None = None
+    bearing_numerics: BearingNumerics | None = None
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,6 @@ from api.schemas.units import DEFAULT_ENGINE, _clean, _limit_error
 from solver.crank_train.kinematics import crank_geometry
 from solver.crank_train.state import crank_angles
 from solver.params import (
-    BUILT_COMPONENTS,
     KNOWN_COMPONENTS,
     Case,
     Component,
@@ -59,7 +58,7 @@ class OptionsSchema(BaseModel):
         f"at least {MIN_STEP_WITH_COMPONENTS_DEG} deg with any lubricated component",
     )
     components: list[Component] = Field(
-        default_factory=lambda: list(BUILT_COMPONENTS),
+        default_factory=lambda: list(KNOWN_COMPONENTS),
         max_length=len(KNOWN_COMPONENTS),
         description="Lubricated components to solve; default every one the solver has. "
         "[] solves the crank train alone. Components not built yet are listed in "

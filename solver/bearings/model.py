@@ -1128,16 +1128,20 @@ def solve_bearings(
 def bearings_component(state: CrankTrainState, case: Case) -> ComponentResult:
     """The adapter of :data:`solver.case.COMPONENT_SOLVERS`: the engine's bearings
     (``engine.bearings`` when the engine carries them, else its bearing sizes with
-    the defaults) by ``case.options.bearing_method``."""
-    params = getattr(case.engine, "bearings", None) or default_bearings(case.engine)
-    temps = getattr(case.operating_point, "temperatures", None)
+    the defaults) by ``case.options.bearing_method``, with ``case.options.
+    bearing_numerics`` (default :class:`BearingNumerics`)."""
+    params = case.engine.bearings or default_bearings(case.engine)
+    temps = case.operating_point.temperatures
+    numerics = replace(
+        case.options.bearing_numerics or BearingNumerics(), method=case.options.bearing_method
+    )
     return solve_bearings(
         state,
         params,
-        BearingNumerics(method=case.options.bearing_method),
-        getattr(case.engine, "oil", None),
+        numerics,
+        case.engine.oil,
         None if temps is None else temps.oil,
-        getattr(case.options, "oil_effects", None),
+        case.options.oil_effects,
     )
 
 

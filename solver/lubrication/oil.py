@@ -679,10 +679,10 @@ def _defaults():
         ),
         Default(
             "skirt (with an oil)",
-            "at each crank step the oil at the liner under the skirt's middle, Cross at |dY/dt|/C",
-            "one viscosity a step for the skirt's film (the piston's speed over the radial "
-            "clearance); the pin 25 mm below the top ring (a 30 mm compression height less "
-            "a 5 mm top land)",
+            "at each crank step the oil at the liner under the skirt's middle, Cross at "
+            "|dY/dt|/h per face",
+            "one temperature a step for the skirt's film; the pin 25 mm below the top ring "
+            "(a 30 mm compression height less a 5 mm top land)",
         ),
         Default(
             "rings (with an oil)",

@@ -1051,22 +1051,23 @@ def _oil_summary(
 
 def rings_component(state: CrankTrainState, case) -> ComponentResult:
     """Adapter for :data:`solver.case.COMPONENT_SOLVERS`: the engine's ring pack
-    (``case.engine.rings``, default :data:`PAPER_L4_RINGS`) with default numerics; a
+    (``case.engine.rings``, default :data:`PAPER_L4_RINGS`) with ``case.options.
+    ring_numerics`` (default :data:`DEFAULT_NUMERICS`); a
     pack without its own viscosity takes the engine's oil at the operating point's
     temperatures (:func:`ring_viscosity`)."""
     pack = case.engine.rings or PAPER_L4_RINGS
+    numerics = case.options.ring_numerics or DEFAULT_NUMERICS
     if pack.viscosity is not None:
-        return solve_rings(state, pack)
-    oil = getattr(case.engine, "oil", None)
+        return solve_rings(state, pack, numerics)
+    oil = case.engine.oil
     if oil is None:
         raise InputError(
             "engine.rings.viscosity", None, "a number, or an engine.oil to take it from"
         )
-    temps = getattr(case.operating_point, "temperatures", None) or lube.DEFAULT_TEMPERATURES
-    effects = getattr(case.options, "oil_effects", None)
+    temps = case.operating_point.temperatures or lube.DEFAULT_TEMPERATURES
     t_liner = ring_temperatures(state, temps)
-    vis = ring_viscosity(state, oil, temps, effects)
-    return solve_rings(state, pack, viscosity=vis, temperatures=t_liner)
+    vis = ring_viscosity(state, oil, temps, case.options.oil_effects)
+    return solve_rings(state, pack, numerics, viscosity=vis, temperatures=t_liner)
 
 
 def warm() -> None:

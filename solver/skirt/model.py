@@ -71,8 +71,8 @@ change.
 
 The film of a land, its PSOR solve (the average Reynolds equation of
 :mod:`solver.lubrication.reynolds`, discretised the same way), its integrals
-and its Jacobian are the compiled kernels of the "piston skirt" section of
-:mod:`solver.lubrication.kernels`, each beside its numpy reference; call
+and its Jacobian are the compiled kernels of :mod:`solver.skirt.kernels`, each
+beside its numpy reference; call
 :func:`warm` once per process to compile (or load) them.
 
 Piston slap (:func:`slap_energy`): at each side change (the pin crossing the
@@ -1734,21 +1734,23 @@ def skirt_component(state: CrankTrainState, case) -> ComponentResult:
     """The skirt for ``run_case`` (``solver.case.COMPONENT_SOLVERS``).
 
     The engine's ``skirt`` (a :class:`SkirtParams`) if it has one, else
-    :data:`PAPER_L4_SKIRT`, with :class:`SkirtNumerics` defaults. With
+    :data:`PAPER_L4_SKIRT`, with ``case.options.skirt_numerics`` (default
+    :class:`SkirtNumerics`). With
     ``engine.skirt_from_oil`` the film takes the engine's oil at each crank step
     (:func:`skirt_viscosity`) at the operating point's temperatures, and
     ``extras.oil`` (:class:`solver.extras.FilmOil`) says what it used; else the
     lubricant's fixed viscosity.
     """
     params = case.engine.skirt or PAPER_L4_SKIRT
+    numerics = case.options.skirt_numerics
     oil = case.engine.oil
     if oil is None or not case.engine.skirt_from_oil:
-        result = solve_skirt(state, params)
+        result = solve_skirt(state, params, numerics)
         used: FixedViscosity | FilmOil = FixedViscosity(params.lubricant.viscosity)
     else:
         temps = case.operating_point.temperatures or lube.DEFAULT_TEMPERATURES
         vis, t = skirt_viscosity(state, params, oil, temps, case.options.oil_effects)
-        result = solve_skirt(state, params, viscosity=vis)
+        result = solve_skirt(state, params, numerics, viscosity=vis)
         power = np.abs(np.asarray(result.series["skirt_power"], float))
         # the viscosity at the least film of the two lands, weighted by the power: what
         # the most sheared faces ran at, where the skirt loses its power

@@ -8,8 +8,9 @@ import pytest
 
 from api import export
 from api.export import EXPORT_NAMES
-from solver.case import run_case
-from solver.params import Options
+from solver.case import COMPONENT_SOLVERS, run_case
+from solver.params import Case, OperatingPoint, Options
+from solver.presets import PAPER_L4, load_preset
 from tests.solver.conftest import full_load_case
 
 API_SERIES = [
@@ -85,12 +86,62 @@ def test_progress_is_reported_up_to_one():
 
 def test_every_known_component_is_a_registered_solver():
     from solver.case import COMPONENT_SOLVERS
-    from solver.params import BUILT_COMPONENTS, KNOWN_COMPONENTS
+    from solver.params import KNOWN_COMPONENTS
 
     assert sorted(COMPONENT_SOLVERS) == sorted(KNOWN_COMPONENTS)
-    assert BUILT_COMPONENTS == KNOWN_COMPONENTS  # the alias api/schemas.py still imports
     # solved rings first: their friction is in the skirt's axial balance
     assert tuple(COMPONENT_SOLVERS) == ("rings", "skirt", "bearings")
+
+
+def test_each_component_takes_its_numerics_from_the_options(monkeypatch):
+    """``Options.skirt_numerics``, ``ring_numerics`` and ``bearing_numerics`` reach the
+    components' solves (the bearings' method from ``bearing_method`` over theirs);
+    ``None`` leaves each at its defaults."""
+    import solver.bearings.model as bearings_model
+    import solver.rings.model as rings_model
+    import solver.skirt.model as skirt_model
+    from solver.bearings import BearingNumerics
+    from solver.case import crank_train_state
+    from solver.rings import RingNumerics
+    from solver.skirt import SkirtNumerics
+
+    seen = {}
+
+    class Captured(Exception):
+        pass
+
+    def capture(name):
+        def solve(state, params, numerics=None, *args, **kwargs):
+            seen[name] = numerics
+            raise Captured  # what the solve was given is all this test asks
+
+        return solve
+
+    monkeypatch.setattr(skirt_model, "solve_skirt", capture("skirt"))
+    monkeypatch.setattr(rings_model, "solve_rings", capture("rings"))
+    monkeypatch.setattr(bearings_model, "solve_bearings", capture("bearings"))
+    op = OperatingPoint(2000 * math.pi / 30, load_preset("full", 2000.0))
+    own = Options(
+        crank_step_deg=5.0,
+        bearing_method="mobility",
+        skirt_numerics=SkirtNumerics(12, 10),
+        ring_numerics=RingNumerics(nodes_per_land=15),
+        bearing_numerics=BearingNumerics(method="fd", orbit_tol=1e-5),
+    )
+    for options in (own, Options(crank_step_deg=5.0)):
+        case = Case(PAPER_L4, op, 0.0, options)
+        state = crank_train_state(case)[0]
+        for name in ("skirt", "rings", "bearings"):
+            with pytest.raises(Captured):
+                COMPONENT_SOLVERS[name](state, case)
+        if options is own:
+            assert seen["skirt"] is own.skirt_numerics
+            assert seen["rings"] is own.ring_numerics
+            assert seen["bearings"] == BearingNumerics(method="mobility", orbit_tol=1e-5)
+        else:
+            assert seen["skirt"] is None  # solve_skirt's defaults
+            assert seen["rings"] == RingNumerics()
+            assert seen["bearings"] == BearingNumerics(method="fd")
 
 
 @pytest.mark.slow
