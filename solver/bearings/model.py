@@ -86,7 +86,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
@@ -107,10 +106,7 @@ from solver.components import ComponentResult, ConvergenceError, CrankTrainState
 from solver.extras import BearingFigures, BearingOil, BearingsExtras, FixedViscosity
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
-from solver.params import Default, InputError, OilEffects
-
-if TYPE_CHECKING:
-    from solver.params import Case, Engine
+from solver.params import Case, Default, Engine, InputError, OilEffects
 
 __all__ = [
     "BEARINGS_DEFAULTS",

@@ -54,7 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.params import InputError
+from solver.params import Default, InputError
 
 __all__ = [
     "CELSIUS",
@@ -625,8 +625,6 @@ def grades_markdown() -> str:
 
 
 def _defaults():
-    from solver.params import Default
-
     c = CELSIUS
     return (
         Default(
