@@ -230,11 +230,16 @@ def _sweep(args: argparse.Namespace) -> int:
 
 
 def _presets(args: argparse.Namespace) -> int:
-    from solver.bearings import BEARINGS_DEFAULTS
-    from solver.lubrication.oil import OIL_DEFAULTS, grades_markdown
-    from solver.presets import ENGINES, defaults_markdown, load_presets_markdown
-    from solver.rings import RINGS_DEFAULTS
-    from solver.skirt import SKIRT_DEFAULTS
+    from api.defaults import (
+        BEARINGS_DEFAULTS,
+        OIL_DEFAULTS,
+        RINGS_DEFAULTS,
+        SKIRT_DEFAULTS,
+        defaults_markdown,
+        grades_markdown,
+        load_presets_markdown,
+    )
+    from solver.presets import ENGINES
 
     if not args.table:
         print("\n".join(ENGINES))

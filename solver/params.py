@@ -35,15 +35,6 @@ every one of them (``solver.case.COMPONENT_SOLVERS``)."""
 
 
 @dataclass(frozen=True)
-class Default:
-    """One row of a defaults table: the input, its value and its source or reason."""
-
-    path: str
-    value: str
-    source: str
-
-
-@dataclass(frozen=True)
 class CrankTrain:
     """Nominal (zero-offset) crank-train geometry.
 

@@ -1,9 +1,8 @@
-"""Built-in engines, load presets and the table of defaults (docs/model.md
-§Cylinder pressure, §Defaults).
+"""Built-in engines and load presets (docs/model.md §Cylinder pressure, §Defaults).
 
-``paper-l4-1.5`` is the paper's Table 1 engine. Every input the paper does not
-give is in :data:`DEFAULTS` with its source or its reason; the README prints that
-table (``desaxe presets --table``).
+``paper-l4-1.5`` is the paper's Table 1 engine. Every input the paper does not give
+has its source or its reason in :data:`api.defaults.DEFAULTS` (in the API's names and
+units); the README prints that table (``desaxe presets --table``).
 """
 
 from __future__ import annotations
@@ -13,13 +12,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from solver.crank_train.kinematics import crank_geometry
-from solver.crank_train.pressure import cylinder_pressure
 from solver.params import (
     Combustion,
     Crankshaft,
     CrankTrain,
-    Default,
     Engine,
     ImepTarget,
     InputError,
@@ -65,67 +61,6 @@ def engine_preset(name: str) -> Engine:
     except KeyError:
         raise InputError("engine", name, f"one of {sorted(ENGINES)}") from None
 
-
-DEFAULTS: tuple[Default, ...] = (
-    Default("crank_train.bore", "75.5 mm", "paper Table 1"),
-    Default("crank_train.stroke", "83.5 mm", "paper Table 1"),
-    Default("crank_train.rod_length", "131 mm", "paper Table 1"),
-    Default("crank_train.pin_offset", "0 mm", "the paper studies the crank offset alone"),
-    Default(
-        "crank_train.compression_ratio",
-        "10",
-        "docs/model.md §Defaults; typical of a 1.5 L port-injected gasoline engine of the 1990s",
-    ),
-    Default(
-        "crank_train.keep_displacement",
-        "true",
-        "the paper keeps the cylinder volume; docs/model.md §Keeping the displacement "
-        "keeps both dead-centre pin heights",
-    ),
-    Default("crank_train.crankcase_pressure", "1.0 bar", "atmospheric crankcase"),
-    Default(
-        "crank_train.big_end_clearance_radius",
-        "35 mm",
-        "big-end bolt circle of a 45 mm "
-        "crank pin; with the liner edge below it puts the offset limit at 26.6 mm, "
-        "just past the paper's largest offset, 25 mm",
-    ),
-    Default(
-        "crank_train.liner_bottom_height",
-        "75 mm",
-        "liner's lower edge above the crank axis; see the line above",
-    ),
-    Default("masses.piston", "0.240 kg", "paper Table 1 piston assembly 0.305 kg less the pin"),
-    Default("masses.pin", "0.065 kg", "hollow steel pin of about 18 x 60 mm for a 75 mm bore"),
-    Default("masses.rod", "0.450 kg", "paper Table 1"),
-    Default(
-        "masses.rod_cg_from_big_end",
-        "1/3",
-        "docs/model.md §Gas and inertia forces: the usual two-mass split, 1/3 "
-        "reciprocating and 2/3 rotating",
-    ),
-    Default("crankshaft.mass", "13.4 kg", "paper Table 1"),
-    Default("crankshaft.bore_pitch", "82 mm", "paper Table 1"),
-    Default(
-        "crankshaft.firing_order",
-        "1-3-4-2",
-        "docs/model.md §Bearing loads, the in-line four's usual order",
-    ),
-    Default(
-        "crankshaft.throw_unbalance",
-        "0.020 kg m",
-        "crank pin 45 x 18 mm (0.22 kg at 41.75 mm) "
-        "plus the webs' pin-side mass (about 2 x 0.25 kg at 22 mm)",
-    ),
-    Default(
-        "crankshaft.counterweight_ratio",
-        "0.75",
-        "counterweights balance 50-100 % of a "
-        "throw's rotating mass in in-line fours (design practice); the middle of that range",
-    ),
-    Default("conrod_bearing", "45 x 16 mm", "paper Table 1"),
-    Default("main_bearing", "50 x 18 mm", "paper Table 1"),
-)
 
 LOAD_SPEEDS_RPM: tuple[float, ...] = (1500.0, 2000.0, 3000.0, 4000.0)
 
@@ -197,35 +132,3 @@ def load_preset(
     else:
         target = ImepTarget(imep=interp(lambda lp: lp.target.imep))  # type: ignore[union-attr]
     return SyntheticPressure(comb, target)
-
-
-def defaults_markdown(table: tuple[Default, ...] = DEFAULTS) -> str:
-    """A defaults table as Markdown (README, ``desaxe presets --table``)."""
-    rows = ["| input | default | source or reason |", "| --- | --- | --- |"]
-    rows += [f"| `{d.path}` | {d.value} | {d.source} |" for d in table]
-    return "\n".join(rows)
-
-
-def load_presets_markdown(engine: Engine = PAPER_L4) -> str:
-    """The load presets with the peak, its angle and the IMEP they give at zero offset."""
-    geom = crank_geometry(engine.crank_train, 0.0)
-    theta = np.radians(np.arange(0.0, 720.0, 0.5))
-    rows = [
-        "| load | speed [rpm] | intake [bar] | start [deg ATDC] | burn [deg] | target "
-        "| peak [bar] | peak at [deg ATDC] | IMEP [bar] |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-    ]
-    for load, table in LOAD_PRESETS.items():
-        for speed, lp in table.items():
-            info = cylinder_pressure(load_preset(load, speed), geom, theta).info
-            target = (
-                f"peak {lp.target.peak_pressure * 1e-5:.2f} bar"
-                if isinstance(lp.target, PeakTarget)
-                else f"IMEP {lp.target.imep * 1e-5:.2f} bar"
-            )
-            rows.append(
-                f"| {load} | {speed:.0f} | {lp.intake_pressure * 1e-5:.2f} | {lp.start_deg:.2f} "
-                f"| {lp.duration_deg:.0f} | {target} | {info['peak_pressure'] * 1e-5:.1f} "
-                f"| {info['peak_deg_atdc']:.1f} | {info['imep'] * 1e-5:.1f} |"
-            )
-    return "\n".join(rows)

@@ -2,11 +2,15 @@
 
 from pathlib import Path
 
-from solver.bearings import BEARINGS_DEFAULTS
-from solver.lubrication.oil import OIL_DEFAULTS, grades_markdown
-from solver.presets import defaults_markdown, load_presets_markdown
-from solver.rings import RINGS_DEFAULTS
-from solver.skirt import SKIRT_DEFAULTS
+from api.defaults import (
+    BEARINGS_DEFAULTS,
+    OIL_DEFAULTS,
+    RINGS_DEFAULTS,
+    SKIRT_DEFAULTS,
+    defaults_markdown,
+    grades_markdown,
+    load_presets_markdown,
+)
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text()
 

@@ -17,16 +17,14 @@ from pydantic import (
     field_validator,
 )
 
+from api.defaults import BEARINGS_DEFAULTS, DEFAULTS, RINGS_DEFAULTS, SKIRT_DEFAULTS
 from api.schemas.engine import EngineSchema, _preset_engine
 from api.schemas.summary import EXAMPLE as SUMMARY_EXAMPLE
 from api.schemas.summary import CaseSummary, mismatch
 from api.schemas.units import DEFAULT_ENGINE, _clean, _example
-from solver.bearings import BEARINGS_DEFAULTS
 from solver.lubrication import oil as lube
 from solver.params import Engine, ImepTarget, PeakTarget
-from solver.presets import DEFAULTS, ENGINES, LOAD_PRESETS
-from solver.rings import RINGS_DEFAULTS
-from solver.skirt import SKIRT_DEFAULTS
+from solver.presets import ENGINES, LOAD_PRESETS
 
 log = logging.getLogger("desaxe.api")
 

@@ -48,7 +48,6 @@ from solver.bearings.mobility import (
     tabulate_oil_map,
 )
 from solver.bearings.model import (
-    BEARINGS_DEFAULTS,
     CONROD_CLEARANCE,
     CONROD_JOURNAL_MASS,
     FEED_GROOVE,
@@ -74,7 +73,6 @@ from solver.bearings.model import (
 )
 
 __all__ = [
-    "BEARINGS_DEFAULTS",
     "CONROD_CLEARANCE",
     "CONROD_JOURNAL_MASS",
     "FEED_GROOVE",

@@ -106,10 +106,9 @@ from solver.components import ComponentResult, ConvergenceError, CrankTrainState
 from solver.extras import BearingFigures, BearingOil, BearingsExtras, FixedViscosity
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
-from solver.params import Case, Default, Engine, InputError, OilEffects
+from solver.params import Case, Engine, InputError, OilEffects
 
 __all__ = [
-    "BEARINGS_DEFAULTS",
     "PAPER_L4_BEARINGS",
     "Bearing",
     "BearingDuty",
@@ -158,7 +157,7 @@ MAIN_JOURNAL_MASS = 2.68
 
 def default_bearings(engine: Engine) -> EngineBearings:
     """The bearings of an engine: its bearing sizes with the defaults of
-    :data:`BEARINGS_DEFAULTS`, one main more than cylinders."""
+    :data:`api.defaults.BEARINGS_DEFAULTS`, one main more than cylinders."""
     rod = engine.conrod_bearing
     main = engine.main_bearing
     n_mains = engine.crankshaft.n_cylinders + 1
@@ -176,55 +175,7 @@ PAPER_L4_BEARINGS = EngineBearings(
     mains=(Bearing(0.050, 0.018, MAIN_CLEARANCE, VISCOSITY, MAIN_JOURNAL_MASS, FEED_PRESSURE),) * 5,
 )
 """The bearings of ``paper-l4-1.5``: sizes from the paper's Table 1, the rest from
-:data:`BEARINGS_DEFAULTS`."""
-
-BEARINGS_DEFAULTS: tuple[Default, ...] = (
-    Default("bearings.conrod", "45 x 16 mm", "paper Table 1"),
-    Default("bearings.mains", "5 x (50 x 18 mm)", "paper Table 1; one main more than cylinders"),
-    Default(
-        "bearings.*.clearance",
-        "20 um radial",
-        "diametral 40 um: the middle of the 0.02-0.06 mm oil clearances of passenger-car "
-        "big ends and mains of 45-55 mm (about 0.8-1 per mille of the diameter)",
-    ),
-    Default(
-        "bearings.*.viscosity",
-        "8.0 mPa s",
-        "SAE 10W-30 at a film temperature of about 105 C (9.5 mm2/s at 0.84 g/cm3); "
-        "one value per bearing, no pressure-viscosity (Barus comes with an engine oil: "
-        "docs/model.md §Pressure-viscosity)",
-    ),
-    Default(
-        "bearings.*.feed_pressure",
-        "3.0 bar",
-        "main-gallery pressure at 2000 rpm; the film is taken as flooded and the feed "
-        "hole is not resolved (under 1 % of the load-carrying film pressure)",
-    ),
-    Default(
-        "bearings.conrod.journal_mass",
-        "0.30 kg",
-        "the rod's rotating share, 2/3 of 0.450 kg (paper Table 1): the big end is the "
-        "body that moves on the pin; the term is 1e-4 of the load",
-    ),
-    Default(
-        "bearings.mains.journal_mass",
-        "2.68 kg",
-        "crankshaft 13.4 kg (paper Table 1) shared by five mains",
-    ),
-    Default(
-        "bearings.numerics.eccentricity_max",
-        "0.985",
-        "film collapse: 0.3 um of film at 20 um clearance, about the composite roughness "
-        "of a ground pin on a bearing shell, where a full film (docs/model.md §Journal "
-        "bearings) ends",
-    ),
-    Default(
-        "bearings.cavitation",
-        "Reynolds (Swift-Stieber) at ambient",
-        "the paper's full-film hydrodynamic bearings (its Section 2.2); ambient pressure "
-        "at both edges",
-    ),
-)
+:data:`api.defaults.BEARINGS_DEFAULTS`."""
 
 
 # --------------------------------------------------------------------------- #

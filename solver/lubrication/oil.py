@@ -54,7 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from solver.params import Default, InputError
+from solver.params import InputError
 
 __all__ = [
     "CELSIUS",
@@ -71,7 +71,6 @@ __all__ = [
     "density",
     "film_viscosity",
     "grade",
-    "grades_markdown",
     "kinematic_viscosity",
     "liner_temperature",
     "low_shear_viscosity",
@@ -603,103 +602,3 @@ def liner_temperature(temps: Temperatures, distance, stroke: float):
 # --------------------------------------------------------------------------- #
 # The defaults, for the README and ``desaxe presets --table``
 # --------------------------------------------------------------------------- #
-
-
-def grades_markdown() -> str:
-    """The grades' table as Markdown (README)."""
-    rows = [
-        "| grade | KV 40 C [mm^2/s] | KV 100 C [mm^2/s] | HTHS [mPa s] | density [kg/m^3] "
-        "| eta_0 at 100 C [mPa s] | eta_inf/eta_0 | product |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- |",
-    ]
-    for g in GRADES.values():
-        (_, n40), (_, n100) = g.points
-        e0, einf, _ = cross_parameters(g, 100.0 + CELSIUS)
-        product = g.source.split(":")[0]
-        rows.append(
-            f"| {g.name} | {n40 * 1e6:g} | {n100 * 1e6:g} | {(g.hths or 0.0) * 1e3:g} "
-            f"| {g.density:g} at {g.density_temperature - CELSIUS:g} C | {float(e0) * 1e3:.2f} "
-            f"| {float(einf / e0):.3f} | {product} |"
-        )
-    return "\n".join(rows)
-
-
-def _defaults():
-    c = CELSIUS
-    return (
-        Default(
-            "oil.grade",
-            ", ".join(GRADES),
-            "SAE J300 grades, each one typical product's datasheet (ExxonMobil Asia-Pacific "
-            "pages, about 2012): KV by ASTM D445, HTHS by ASTM D4683, density by ASTM D4052",
-        ),
-        Default(
-            "oil.points",
-            "2: Walther (ASTM D341); 3: Vogel",
-            "log10 log10 Z(nu) = A - B log10 T, Z = nu + 0.7 + exp(-1.47 - 1.84 nu - 0.51 "
-            "nu^2) (ASTM D341-09); nu = a exp(b/(T - c)) (Vogel 1921) in closed form",
-        ),
-        Default(
-            "oil.density",
-            f"-{EXPANSION * 100:g} %/K from the datasheet's",
-            "the order of ASTM D1250's tables for oils of 840-880 kg/m^3; an assumption",
-        ),
-        Default(
-            "oil.shear_thinning",
-            f"Cross, m = {CROSS_EXPONENT:.3g}, rate_c = {CROSS_RATE:g} 1/s at 150 C",
-            "Cross (1965)'s law through the HTHS figure at 150 C and 10^6 1/s; rate_c scales "
-            "with eta_0(150 C)/eta_0(T) (time-temperature superposition) and is a "
-            "calibration input: no published critical rate was found for these oils",
-        ),
-        Default(
-            "oil.pressure_viscosity",
-            f"{PRESSURE_VISCOSITY * 1e9:g} GPa^-1, held beyond alpha p = {BARUS_HOLD:g}",
-            "mineral oils at 100 C: 13-25 GPa^-1 (Stachowiak & Batchelor, Engineering "
-            "Tribology, Table 2.3); the bearings' pressure flow only (their shear is near "
-            "the limiting shear stress already)",
-        ),
-        Default(
-            "oil.specific_heat",
-            f"{SPECIFIC_HEAT:g} J/(kg K)",
-            "ROSS's ISO VG 32-68 lubricants carry 1949-2000 J/(kg K)",
-        ),
-        Default(
-            "operating_point.oil_temperature_C",
-            f"{OIL_TEMPERATURE - c:g} C",
-            "a warm engine's gallery; the bearings' feed",
-        ),
-        Default(
-            "operating_point.liner_temperature_top_C / _bottom_C",
-            f"the oil's + {LINER_TOP_RISE:g} K / + {LINER_BOTTOM_RISE:g} K, linear between",
-            "130 / 100 C at a 90 C oil: the liner temperatures the fixed skirt (110 C at "
-            "mid-stroke) and ring (near 120 C) viscosities were worked out for; a choice, "
-            "not a measured profile",
-        ),
-        Default(
-            "skirt (with an oil)",
-            "at each crank step the oil at the liner under the skirt's middle, Cross at "
-            "|dY/dt|/h per face",
-            "one temperature a step for the skirt's film; the pin 25 mm below the top ring "
-            "(a 30 mm compression height less a 5 mm top land)",
-        ),
-        Default(
-            "rings (with an oil)",
-            "the liner under the top ring at each step, Cross at |U|/h per face",
-            "the pack taken at the top ring's position (it spans about 10 mm, a few kelvin "
-            "of the default gradient)",
-        ),
-        Default(
-            "bearings (with an oil)",
-            "T_eff = T_feed + 1/2 dT, dT = P / (rho c_p (Q_side + Q_feed)); Cross at "
-            "|w| R/h; Barus; the cavitated arc by its film fraction",
-            "the mean of inlet and outlet, Raimondi & Boyd's effective temperature as "
-            "Shigley's design procedure takes it; adiabatic (all friction heat into the "
-            "oil); Q_feed a half circumferential groove at mid-width (Shigley's "
-            "pressure-fed bearing, halved); the rupture's Couette flow carried on, theta = "
-            "h_r/h",
-        ),
-    )
-
-
-OIL_DEFAULTS = _defaults()
-"""Every default of the oil model with its source or its reason (README, CLI)."""

@@ -21,7 +21,6 @@ from solver.rings.blowby import (
 from solver.rings.model import (
     KGF,
     PAPER_L4_RINGS,
-    RINGS_DEFAULTS,
     FaceProfile,
     Land,
     LandFilm,
@@ -45,7 +44,6 @@ __all__ = [
     "KGF",
     "LINEAR_BAND",
     "PAPER_L4_RINGS",
-    "RINGS_DEFAULTS",
     "STANDARD_DENSITY",
     "FaceProfile",
     "Labyrinth",

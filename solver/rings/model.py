@@ -54,7 +54,7 @@ The gas pressures between the rings come first, from the orifice-volume labyrint
 :mod:`solver.rings.blowby`: the ring films do not change the gas flow through the end gaps.
 
 Module map: :class:`FaceProfile`, :class:`Land`, :class:`Ring`, :class:`RingPack`
-(inputs, once per engine), :data:`PAPER_L4_RINGS` and :data:`RINGS_DEFAULTS`,
+(inputs, once per engine), :data:`PAPER_L4_RINGS` and :data:`api.defaults.RINGS_DEFAULTS`,
 :class:`RingNumerics`, :func:`land_film` (one land at one instant through the
 lubrication kernels: the reference), :func:`ring_film` (one ring over a time
 series), :func:`solve_ring_pack` (the whole pack over the cycle),
@@ -77,13 +77,12 @@ from solver.extras import FilmOil, FixedViscosity, RingsExtras, Span
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
-from solver.params import Default, InputError, OilEffects
+from solver.params import InputError, OilEffects
 from solver.rings import blowby, kernels
 
 __all__ = [
     "KGF",
     "PAPER_L4_RINGS",
-    "RINGS_DEFAULTS",
     "FaceProfile",
     "Land",
     "LandFilm",
@@ -366,90 +365,7 @@ PAPER_L4_RINGS = RingPack(
     kappa=1.35,
     discharge_coefficient=0.65,
 )
-"""Ring pack of ``paper-l4-1.5`` (bore 75.5 mm); see :data:`RINGS_DEFAULTS`."""
-
-RINGS_DEFAULTS: tuple[Default, ...] = (
-    Default(
-        "rings.*.width",
-        "1.2 + 1.5 + 2.5 = 5.2 mm",
-        "paper Table 1 total ring width 5.2 mm; split as the common metric pack of a "
-        "75 mm gasoline bore (1.2 mm top, 1.5 mm second, 2.5 mm two-piece oil ring)",
-    ),
-    Default(
-        "rings.*.tension",
-        "0.90 + 0.85 + 3.34 = 5.09 kgf",
-        "paper Table 1 total ring tension 5.09 kgf (tangential); the oil ring takes about "
-        "two thirds, as in low-tension packs of the 1990s; elastic pressures "
-        "1.9, 1.4 and 3.5 bar",
-    ),
-    Default(
-        "rings.top.lands",
-        "one 1.2 mm barrel face, crown 8 um at the edges, centred",
-        "symmetric barrel of a run-in top ring (crown heights of 5-15 um over the face "
-        "are usual); the paper gives no profile",
-    ),
-    Default(
-        "rings.second.lands",
-        "one 1.5 mm face, crown 10 um, offset 0.5 mm towards the crank",
-        "a taper (Napier) scraper face as a parabola whose lowest point is 0.25 mm from "
-        "the lower edge: 28 um drop at the upper edge, 1 um at the lower",
-    ),
-    Default(
-        "rings.oil.lands",
-        "two 0.25 mm lands, crown 1.5 um at their edges",
-        "two-piece oil ring rails of 0.15-0.3 mm, rounded by running in",
-    ),
-    Default(
-        "rings.*.gap_area",
-        "0.10, 0.15, 0.50 mm^2",
-        "hot end gaps of 0.2-0.4 mm times the land clearance they open into; with the "
-        "volumes below they give 2.5 l/min blow-by per cylinder at 2000 rpm full load, "
-        "under 1 % of the air flow, usual for a new gasoline engine",
-    ),
-    Default(
-        "rings.back_pressure",
-        "higher side (compression rings), crankcase side (oil ring)",
-        "gas seats a compression ring on the flank away from the higher pressure and "
-        "fills the groove behind it; the oil-ring groove drains to the crankcase",
-    ),
-    Default(
-        "rings.land_volumes",
-        "0.50, 0.60 cm^3",
-        "second and third land annuli (about 3.5 mm x 0.4 mm round a 75.5 mm bore) with "
-        "the groove volume behind the ring below",
-    ),
-    Default(
-        "rings.viscosity",
-        "6.0 mPa s",
-        "SAE 10W-30 near 120 °C, the liner temperature of the ring travel at full load",
-    ),
-    Default(
-        "rings.roughness",
-        "liner 0.40 um, ring 0.20 um RMS (sigma 0.45 um), gamma 1",
-        "plateau-honed cast-iron liner and a lapped ring face; gamma 1: isotropic (docs/model.md "
-        "§Average Reynolds equation)",
-    ),
-    Default(
-        "rings.asperity",
-        "n beta sigma 0.04, sigma/beta 1e-3, E' 156 GPa",
-        "Greenwood-Tripp groups as in solver.lubrication.roughness.AsperityParams; "
-        "cast-iron liner (110 GPa, 0.26) on a steel ring (210 GPa, 0.30), paper's "
-        "2/E' convention",
-    ),
-    Default(
-        "rings.boundary_friction",
-        "0.10",
-        "boundary friction of ring on liner in engine oil, 0.08-0.13 in the literature",
-    ),
-    Default("rings.oil_film", "flooded", "issue 5: flooded by default, starved as an option"),
-    Default(
-        "rings.gas",
-        "400 K, R 287 J/(kg K), kappa 1.35, Cd 0.65",
-        "isothermal crevice gas at the piston wall temperature (Namazian & Heywood "
-        "1982); burned gas near air; sharp-edged gap",
-    ),
-)
-"""Every default of :data:`PAPER_L4_RINGS` with its source or its reason."""
+"""Ring pack of ``paper-l4-1.5`` (bore 75.5 mm); see :data:`api.defaults.RINGS_DEFAULTS`."""
 
 
 @dataclass(frozen=True)

@@ -97,12 +97,11 @@ from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
 from solver.params import Case, InputError, OilEffects, OperatingPoint, Options
-from solver.presets import PAPER_L4, Default, load_preset
+from solver.presets import PAPER_L4, load_preset
 from solver.skirt import kernels as kern
 
 __all__ = [
     "PAPER_L4_SKIRT",
-    "SKIRT_DEFAULTS",
     "FilmForces",
     "LandForces",
     "Lubricant",
@@ -443,120 +442,6 @@ PAPER_L4_SKIRT = SkirtParams(
         boundary_friction=0.1,
     ),
     lubricant=Lubricant(viscosity=6.8e-3, oil_film=None),
-)
-
-SKIRT_DEFAULTS: tuple[Default, ...] = (
-    Default(
-        "skirt.length",
-        "28 mm",
-        "0.37 bore: skirt of a 75.5 mm gasoline piston of about "
-        "2000 (compression height about 30 mm, total height about 50 mm)",
-    ),
-    Default("skirt.radius", "37.75 mm", "half the paper's bore, 75.5 mm (Table 1)"),
-    Default(
-        "skirt.clearance",
-        "25 um",
-        "radial (0.05 mm diametral) at the barrel crown, the top of the 0.025-0.05 mm "
-        "diametral piston-to-bore clearances of service manuals for 75-80 mm gasoline "
-        "engines; the paper gives none. The paper's offset trends (Table 3, Fig. 8) need "
-        "22.5 um or more with these defaults: at 20 um the 4000 rpm full-load penalty of a "
-        "large offset turns into a saving (README, Piston skirt)",
-    ),
-    Default(
-        "skirt.arc_deg",
-        "60 deg",
-        "each land; slipper skirts of the period span 50-80 deg either side of the thrust axis",
-    ),
-    Default(
-        "skirt.profile",
-        "parabola, crown at 0.6 L, 20 um drop at the top (8.9 um at the bottom)",
-        "barrel drops of 10-30 um with the largest diameter below the "
-        "pin are usual; the paper gives no profile",
-    ),
-    Default(
-        "skirt.ovality",
-        "0.10 mm diametral",
-        "g = ovality/4 (1 - cos 2th): 12.5 um radial at the land edges, 30 deg off the thrust axis",
-    ),
-    Default("skirt.pin_height", "11 mm", "pin bore in the upper part of the skirt, 0.4 L"),
-    Default(
-        "skirt.cg_height",
-        "6 mm",
-        "centre of gravity 5 mm above the pin: crown and ring belt outweigh the skirt",
-    ),
-    Default("skirt.cg_offset", "0 mm", "symmetric piston"),
-    Default(
-        "skirt.piston_mass",
-        "0.240 kg",
-        "solver.presets: paper Table 1 assembly 0.305 kg less the pin",
-    ),
-    Default("skirt.pin_mass", "0.065 kg", "solver.presets"),
-    Default(
-        "skirt.piston_inertia",
-        "1.3e-4 kg m^2",
-        "0.240 kg with a radius of gyration of 23 mm (0.3 bore) about the pin direction",
-    ),
-    Default("skirt.sigma_skirt", "0.4 um", "fine-turned, coated aluminium skirt (RMS)"),
-    Default(
-        "skirt.sigma_liner", "0.3 um", "plateau-honed cast-iron liner (RMS); composite sigma 0.5 um"
-    ),
-    Default(
-        "skirt.gamma",
-        "1",
-        "isotropic; the only row of the Patir-Cheng shear-stress "
-        "fits confirmed in solver.lubrication.roughness",
-    ),
-    Default(
-        "skirt.n_beta_sigma",
-        "0.04",
-        "Greenwood-Tripp's range for engineering "
-        "surfaces, 0.03-0.05 (solver.lubrication.roughness)",
-    ),
-    Default("skirt.sigma_over_beta", "1e-3", "honed liners, 1e-4-1e-3 (same source)"),
-    Default(
-        "skirt.composite_modulus",
-        "98 GPa",
-        "aluminium skirt (75 GPa, 0.33) on grey "
-        "cast iron (110 GPa, 0.26), paper convention 2/E' = sum (1-nu^2)/E",
-    ),
-    Default(
-        "skirt.boundary_friction", "0.1", "lubricated aluminium on cast iron in boundary contact"
-    ),
-    Default(
-        "skirt.viscosity",
-        "6.8 mPa s",
-        "SAE 5W-30 (65 cSt at 40 C, 10.5 cSt at 100 C, "
-        "Walther fit) at a 110 C liner: 8.5 cSt, 0.79 g/cm3",
-    ),
-    Default(
-        "skirt.oil_film", "flooded", "docs/model.md §Skirt oil supply: fully flooded by default"
-    ),
-    Default(
-        "skirt.film",
-        "reynolds",
-        "the Reynolds film (flooded) stays the default: the mass-conserving film "
-        "(Elrod-Adams, fed from the liner) is an option, about 20-40x slower "
-        "(docs/validation.md, The mass-conserving skirt film)",
-    ),
-    Default(
-        "skirt.lower_liner_film",
-        "5 um",
-        "mass-conserving film: oil the crank throws onto the exposed lower liner; no "
-        "measured value found. Ultrasonic skirt films of 2-21 um (SAE 2006-01-0648) "
-        "bound what the skirt carries; 5 um is inside and is an input to sweep",
-    ),
-    Default(
-        "skirt.ring_film",
-        "0.5 um",
-        "mass-conserving film, without the rings in the case: half a flooded oil "
-        "ring's least film of about 1 um (with the rings: half their own at each step)",
-    ),
-    Default(
-        "skirt.ring_distance",
-        "3 mm",
-        "oil-ring lower edge to the skirt top: a 2.5 mm oil-ring groove above a 2-3 mm "
-        "land of a 75 mm gasoline piston",
-    ),
 )
 
 

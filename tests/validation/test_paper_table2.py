@@ -4,7 +4,7 @@ The paper gives no pressure trace. The ``full`` preset at 2000 rpm was fitted wi
 two parameters (peak pressure and start of combustion, burn held at 70 deg) to the
 zero-offset con-rod load, 18.0 kN max and 2.85 kN mean: that fit is held to 3 %.
 The main bearings are then predictions, with crank unbalance and counterweights
-from design practice (solver.presets.DEFAULTS): the issue asks for 10 %. The
+from design practice (api.defaults.DEFAULTS): the issue asks for 10 %. The
 paper's Table 2 repeats its values to three digits, so 3 % and 10 % are the
 tolerances of the fit and of an unknown-input prediction, not of the table.
 """
