@@ -23,8 +23,8 @@ from dataclasses import fields, replace
 import numpy as np
 import pytest
 
+from api.defaults import BEARINGS_DEFAULTS
 from solver.bearings import (
-    BEARINGS_DEFAULTS,
     PAPER_L4_BEARINGS,
     Bearing,
     BearingDuty,

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from scipy.optimize import brentq
 
+from api.defaults import RINGS_DEFAULTS
 from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
 from solver.extras import FixedViscosity, RingsExtras
@@ -25,7 +26,6 @@ from solver.result import SERIES
 from solver.rings import (
     KGF,
     PAPER_L4_RINGS,
-    RINGS_DEFAULTS,
     FaceProfile,
     Land,
     Ring,

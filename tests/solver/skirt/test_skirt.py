@@ -26,6 +26,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
+from api.defaults import SKIRT_DEFAULTS
 from solver.case import crank_train_state
 from solver.components import ComponentResult, ConvergenceError, CrankTrainState
 from solver.extras import FixedViscosity
@@ -36,7 +37,6 @@ from solver.presets import PAPER_L4, load_preset
 from solver.result import SERIES
 from solver.skirt import (
     PAPER_L4_SKIRT,
-    SKIRT_DEFAULTS,
     SkirtGeometry,
     SkirtNumerics,
     film_forces,
@@ -363,11 +363,11 @@ def test_the_adapter_reads_the_engine_skirt_or_the_default():
     """``skirt_component`` solves the engine's skirt, else the paper's, with the default
     numerics, on the lubricant's fixed viscosity when the engine has no oil."""
     state = crank_state(2000, "full", 0.0, 5.0)
-    r = skirt_component(state, SimpleNamespace(engine=PAPER_L4))
+    r = skirt_component(state, SimpleNamespace(engine=PAPER_L4, options=Options()))
     assert r.power_loss == pytest.approx(solve_skirt(state).power_loss, rel=1e-12)
     assert r.extras.oil == FixedViscosity(PAPER_L4_SKIRT.lubricant.viscosity)
     engine = replace(PAPER_L4, skirt=with_changes(PAPER_L4_SKIRT, viscosity=3.4e-3))
-    thin = skirt_component(state, SimpleNamespace(engine=engine))
+    thin = skirt_component(state, SimpleNamespace(engine=engine, options=Options()))
     assert thin.power_loss < r.power_loss
 
 
