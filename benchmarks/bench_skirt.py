@@ -67,12 +67,7 @@ def main() -> None:
     if args.oil is not None:
         vis, t = skirt_viscosity(state, params, lube.grade(args.oil), lube.DEFAULT_TEMPERATURES)
         # one more warm-up: the thinning branch of the kernels
-        solve_skirt(
-            state,
-            params,
-            SkirtNumerics(*args.grid, warmup_step_deg=num.warmup_step_deg),
-            viscosity=vis,
-        )
+        solve_skirt(state, params, num, viscosity=vis)
         label = (
             f"{supply}, {args.oil} at the liner {t.min() - lube.CELSIUS:.0f}-"
             f"{t.max() - lube.CELSIUS:.0f} C, Cross"
@@ -85,8 +80,9 @@ def main() -> None:
         )
 
 
-def run(state, params, num, vis, supply, args) -> tuple[float, float, float]:
-    """Solve, print the figures; return (wall, CPU, CPU per Newton iteration)."""
+def run(state, params, num, vis, label, args) -> tuple[float, float, float]:
+    """Solve on the oil ``vis`` (``None``: the fixed viscosity), print the figures under
+    ``label``; return (wall, CPU, CPU per Newton iteration)."""
     t0, c0 = time.perf_counter(), time.process_time()
     r = solve_skirt(state, params, num, viscosity=vis)
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
@@ -95,7 +91,7 @@ def run(state, params, num, vis, supply, args) -> tuple[float, float, float]:
     steps = int(c["steps"])  # the warm-up's steps included
     warmup = int(c["warmup_cycles"])
     print(
-        f"skirt, {args.rpm:g} rpm {args.load} load, offset {args.offset_mm:g} mm, {supply}, "
+        f"skirt, {args.rpm:g} rpm {args.load} load, offset {args.offset_mm:g} mm, {label}, "
         f"{num.n_circumferential} x {num.n_axial} per land, {args.step_deg:g} deg"
     )
     print(

@@ -27,7 +27,6 @@ from solver.lubrication.kernels import (
     MAX_ITER,
     OK,
     SINGULAR,
-    STATUS_TEXT,
     oil_cross,
     psor_converged,
     psor_rb_ref,
@@ -38,9 +37,6 @@ GENERIC_SOURCE = "1fc84f3f913ec6ad1e60718334fca8b6322e7894529fed90d5bf80def92b47
 """sha256 of the source of the :mod:`solver.lubrication.kernels` kernels (and their
 constants) that these kernels call, as ``tests/solver/test_kernel_caches.py`` computes
 it: part of this file, so that a change there rebuilds this file's numba cache."""
-
-__all__ = ["OK", "STATUS_TEXT"]  # re-exported: the skirt's model reads its statuses here
-
 
 # --- piston skirt ---
 #

@@ -96,6 +96,7 @@ from solver.extras import FilmOil, FixedViscosity, SkirtExtras, Span
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
+from solver.lubrication.kernels import OK, STATUS_TEXT
 from solver.params import Case, InputError, OilEffects, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.skirt import kernels as kern
@@ -735,9 +736,9 @@ class _Land:
                 st[6], st[0], st[1], st[2], st[3], st[4], st[5],
                 self.omega, self.tolerance(p_ref), 0.0, _MAX_SWEEPS, _CHECK_EVERY,
             )  # fmt: skip
-            if status != kern.OK:
+            if status != OK:
                 raise rey.ConvergenceError(
-                    f"2-D Reynolds cavitation (PSOR): {kern.STATUS_TEXT.get(status, status)} "
+                    f"2-D Reynolds cavitation (PSOR): {STATUS_TEXT.get(status, status)} "
                     f"after {sweeps} sweeps; estimated error {rel:.2e} of the peak"
                 )
             out.p = st[6]
@@ -778,9 +779,9 @@ class _Land:
             self.theta_old, self.ht_old, inv_dt, out.speed, self.h_in, self.wx, self.wz,
             self.omega, self.tolerance(p_ref), _THETA_TOL, _MAX_SWEEPS, _CHECK_EVERY, flows,
         )  # fmt: skip
-        if status != kern.OK:
+        if status != OK:
             raise rey.ConvergenceError(
-                f"mass-conserving skirt film: {kern.STATUS_TEXT.get(status, status)} after "
+                f"mass-conserving skirt film: {STATUS_TEXT.get(status, status)} after "
                 f"{sweeps} sweeps; estimated error {rel:.2e} of the peak"
             )
         out.p = p
@@ -811,7 +812,7 @@ class _Land:
             self.mu, self.side, H_FLOOR, _H_CONTACT, self.cos, self.arm, self.farm,
             self.dx, self.dz, self.wx, self.wz, ev.couette, ev.poiseuille, ev.dp, units, jac,
         )  # fmt: skip
-        if status != kern.OK:
+        if status != OK:
             raise rey.ConvergenceError("superposition: the free nodes' matrix is not SPD")
         self.units = units
         self.timer.jacobian += time.perf_counter() - t0
