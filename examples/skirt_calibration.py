@@ -7,7 +7,8 @@ cells, the load following and the skirt's share are predictions. One JSON line p
 input set goes to the output file, so a long run can be read as it goes.
 
     .venv/bin/python examples/skirt_calibration.py OUT.jsonl \
-        [--quick | --running | --rough | --compliant] [--shard=I/N]
+        [--quick | --running | --rough | --flooded-rough | --mass-conserving
+        | --compliant] [--shard=I/N]
 """
 
 from __future__ import annotations
@@ -71,14 +72,14 @@ def skirt_with(changes: dict):
     return with_changes(PAPER_L4_SKIRT, **changes)
 
 
-def evaluate(changes: dict) -> dict:
+def evaluate(changes: dict, numerics: SkirtNumerics = TREND) -> dict:
     params = skirt_with(changes)
     loss: dict[str, list[float]] = {}
     for load, rpm in POINTS:
         row = []
         for off in OFFSETS:
             try:
-                row.append(float(solve_skirt(state_at(load, rpm, off), params, TREND).power_loss))
+                row.append(float(solve_skirt(state_at(load, rpm, off), params, numerics).power_loss))
             except Exception as exc:  # a failed solve scores as missing
                 print(f"  {load} {rpm} {off}: {type(exc).__name__}: {exc}", file=sys.stderr)
                 row.append(float("nan"))
@@ -142,6 +143,26 @@ def grid_rough():
         yield {"oil_film": film, "sigma_skirt": s1, "sigma_liner": s2, "clearance": c}
 
 
+def grid_flooded_rough():
+    """A flooded, rough skirt: a turned skirt's roughness (1.4-3 um RMS) on a
+    plateau-honed liner (0.4 um), mixed lubrication with the oil it finds."""
+    for c, s1 in itertools.product([15e-6, 20e-6, 25e-6], [1.4e-6, 2.0e-6, 3.0e-6]):
+        yield {"clearance": c, "sigma_skirt": s1, "sigma_liner": 0.4e-6}
+
+
+# The mass-conserving film's eccentricities do not repeat near the gas-exchange TDC
+# (docs/validation.md, "The skirt's oil supply"), while its power repeats to 0.3 %:
+# its cycles are compared to just under a clearance, and the last cycle's power scored.
+MASS_CONSERVING = replace(TREND, cycle_tol=0.99, max_cycles=6)
+
+
+def grid_mass_conserving():
+    """The mass-conserving film fed from the liner (the oil ring above, the crank's oil
+    below): the clearance against the oil thrown onto the lower liner."""
+    for c, lower in [(25e-6, 5e-6), (15e-6, 5e-6), (25e-6, 10e-6), (15e-6, 2e-6)]:
+        yield {"film": "mass_conserving", "clearance": c, "lower_liner_film": lower}
+
+
 def grid_compliant():
     """Compliant lands (docs/model.md §Skirt compliance) on a flooded liner: the land's
     stiffness against the hot running clearance."""
@@ -166,6 +187,10 @@ def main(argv: list[str]) -> int:
         sets = grid_running_clearance()
     elif "--rough" in argv:
         sets = grid_rough()
+    elif "--mass-conserving" in argv:
+        sets = grid_mass_conserving()
+    elif "--flooded-rough" in argv:
+        sets = grid_flooded_rough()
     elif "--compliant" in argv:
         sets = grid_compliant()
     else:
@@ -177,7 +202,8 @@ def main(argv: list[str]) -> int:
     with open(out, "a") as f:
         for changes in sets:
             t0 = time.perf_counter()
-            res = evaluate(changes)
+            numerics = MASS_CONSERVING if changes.get("film") == "mass_conserving" else TREND
+            res = evaluate(changes, numerics)
             res["seconds"] = time.perf_counter() - t0
             f.write(json.dumps(res) + "\n")
             f.flush()
