@@ -97,7 +97,7 @@ def score(changes: dict, loss: dict[str, list[float]]) -> dict:
         rates[f"{load} {rpm}"] = r
         for off, ours in zip(OFFSETS[1:], r, strict=True):
             pub = paper.table3_at(load, rpm, off)
-            same = (ours > 0) == (pub > 0)
+            same = math.isfinite(ours) and (ours > 0) == (pub > 0)  # a failed solve: no
             signs += same
             if rpm in FIT_RPM:
                 fit_signs += same
