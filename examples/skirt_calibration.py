@@ -79,7 +79,8 @@ def evaluate(changes: dict, numerics: SkirtNumerics = TREND) -> dict:
         row = []
         for off in OFFSETS:
             try:
-                row.append(float(solve_skirt(state_at(load, rpm, off), params, numerics).power_loss))
+                result = solve_skirt(state_at(load, rpm, off), params, numerics)
+                row.append(float(result.power_loss))
             except Exception as exc:  # a failed solve scores as missing
                 print(f"  {load} {rpm} {off}: {type(exc).__name__}: {exc}", file=sys.stderr)
                 row.append(float("nan"))
