@@ -206,8 +206,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "skirt.film",
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
-        "(Elrod-Adams, fed from the liner) is an option, about 20-40x slower "
-        "(docs/validation.md, The mass-conserving skirt film)",
+        "(Elrod-Adams, fed from the liner) is an option, 30-70x slower, whose motion "
+        "need not repeat from cycle to cycle at part load (docs/validation.md, The "
+        "skirt's oil supply: the mass-conserving film)",
     ),
     Default(
         "skirt.lower_liner_film",
