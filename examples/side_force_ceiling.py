@@ -1,0 +1,78 @@
+"""What a skirt whose loss follows our side force could give in Table 3.
+
+Each candidate loss is a functional of the crank train's side force ``|F|`` and the
+piston speed ``|U|`` over the cycle. Each grows with ``|F|`` at every instant: a power
+of it, or what exceeds a threshold (a film that carries the force up to ``F_c`` and
+touches beyond it), weighted by the speed or its square. For each one the script
+prints Table 3's reduction rates against the paper's, scored as
+``skirt_calibration.py`` scores a skirt. The crank train only (2 deg, full load at
+equal IMEP); it runs in about 10 s. In the table ``F`` and ``U`` are magnitudes and
+``(x)+`` is ``max(x, 0)``.
+
+    .venv/bin/python examples/side_force_ceiling.py
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable
+
+import numpy as np
+from skirt_calibration import OFFSETS, POINTS, state_at
+
+from solver import paper
+
+Loss = Callable[[np.ndarray, np.ndarray], float]
+
+
+def _power(n: float, m: float = 1.0) -> Loss:
+    return lambda f, u: float(np.mean(f**n * u**m))
+
+
+def _threshold(f_c: float, m: float = 1.0) -> Loss:
+    return lambda f, u: float(np.mean(np.maximum(f - f_c, 0.0) * u**m))
+
+
+CANDIDATES: list[tuple[str, Loss]] = [
+    ("F^0.5 U", _power(0.5)),
+    ("F U (boundary friction)", _power(1.0)),
+    ("F^2 U", _power(2.0)),
+    ("F U^2", _power(1.0, 2.0)),
+    ("(F - 200 N)+ U", _threshold(200.0)),
+    ("(F - 400 N)+ U", _threshold(400.0)),
+    ("(F - 700 N)+ U", _threshold(700.0)),
+    ("(F - 200 N)+ U^2", _threshold(200.0, 2.0)),
+    ("(F - 400 N)+ U^2", _threshold(400.0, 2.0)),
+]
+
+
+def main() -> int:
+    traces = {}
+    for load, rpm in POINTS:
+        for off in OFFSETS:
+            state = state_at(load, rpm, off)
+            f = np.abs(np.asarray(state.forces.side_force, float))
+            traces[load, rpm, off] = (f, np.abs(np.asarray(state.kin.Yd, float)))
+    print("| loss | signs | part-load savings >= 15 % | 4000 rpm 25 mm full / part [%] |")
+    print("| --- | --- | --- | --- |")
+    for label, loss in CANDIDATES:
+        signs, rates = 0, {}
+        for load, rpm in POINTS:
+            base = loss(*traces[load, rpm, 0.0])
+            row = [100.0 * (base - loss(*traces[load, rpm, off])) / base for off in OFFSETS[1:]]
+            rates[load, rpm] = row
+            for off, ours in zip(OFFSETS[1:], row, strict=True):
+                signs += math.isfinite(ours) and (ours > 0) == (paper.table3_at(load, rpm, off) > 0)
+        part_low = sum(
+            rates["part", rpm][OFFSETS[1:].index(off)] >= 15.0
+            for rpm in (1500, 2000)
+            for off in (12.0, 15.0, 20.0)
+        )
+        full, part = rates["full", 4000][-1], rates["part", 4000][-1]
+        print(f"| {label} | {signs}/48 | {part_low}/6 | {full:+.1f} / {part:+.1f} |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
