@@ -7,7 +7,7 @@ cells, the load following and the skirt's share are predictions. One JSON line p
 input set goes to the output file, so a long run can be read as it goes.
 
     .venv/bin/python examples/skirt_calibration.py OUT.jsonl \
-        [--quick | --running | --rough | --flooded-rough | --mass-conserving
+        [--quick | --running | --rough | --crown | --flooded-rough | --mass-conserving
         | --compliant] [--shard=I/N]
 """
 
@@ -144,6 +144,14 @@ def grid_rough():
         yield {"oil_film": film, "sigma_skirt": s1, "sigma_liner": s2, "clearance": c}
 
 
+def grid_crown():
+    """The barrel crown near the pin (0.4-0.5 L; the pin at 0.4 L), flooded, against
+    the clearance: without the pin-to-crown couple the skirt does not turn onto its
+    anti-thrust bottom at part load."""
+    for c, crown in itertools.product([15e-6, 20e-6, 25e-6], [0.4, 0.5]):
+        yield {"clearance": c, "crown": crown}
+
+
 def grid_flooded_rough():
     """A flooded, rough skirt: a turned skirt's roughness (1.4-3 um RMS) on a
     plateau-honed liner (0.4 um), mixed lubrication with the oil it finds."""
@@ -188,6 +196,8 @@ def main(argv: list[str]) -> int:
         sets = grid_running_clearance()
     elif "--rough" in argv:
         sets = grid_rough()
+    elif "--crown" in argv:
+        sets = grid_crown()
     elif "--mass-conserving" in argv:
         sets = grid_mass_conserving()
     elif "--flooded-rough" in argv:
