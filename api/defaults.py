@@ -206,9 +206,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "skirt.film",
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
-        "(Elrod-Adams, fed from the liner) is an option, 30-70x slower, whose motion "
-        "need not repeat from cycle to cycle at part load (docs/validation.md, The "
-        "skirt's oil supply: the mass-conserving film)",
+        "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (2 and 1 deg), "
+        "whose motion need not repeat from cycle to cycle at part load "
+        "(docs/validation.md, The skirt's oil supply: the mass-conserving film)",
     ),
     Default(
         "skirt.lower_liner_film",

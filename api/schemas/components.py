@@ -235,7 +235,7 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.film"),
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
-        "fed by the oil on the liner; 30-70x slower, and at part load its motion may not "
+        "fed by the oil on the liner; 10-70x slower, and at part load its motion may not "
         "repeat from cycle to cycle: the case then fails, naming the cycle's change)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
