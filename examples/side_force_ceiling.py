@@ -7,9 +7,10 @@ touches beyond it), weighted by the speed or its square. For each one the script
 prints Table 3's reduction rates against the paper's, scored as
 ``skirt_calibration.py`` scores a skirt. The crank train only (2 deg, full load at
 equal IMEP); it runs in about 10 s. In the table ``F`` and ``U`` are magnitudes and
-``(x)+`` is ``max(x, 0)``.
+``(x)+`` is ``max(x, 0)``. ``--burn START DURATION`` replaces the full-load presets'
+Wiebe start [deg ATDC] and duration [deg], at the same peak pressure.
 
-    .venv/bin/python examples/side_force_ceiling.py
+    .venv/bin/python examples/side_force_ceiling.py [--burn -12 50]
 """
 
 from __future__ import annotations
@@ -17,11 +18,14 @@ from __future__ import annotations
 import math
 import sys
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
+import skirt_calibration
 from skirt_calibration import OFFSETS, POINTS, state_at
 
 from solver import paper
+from solver.presets import load_preset
 
 Loss = Callable[[np.ndarray, np.ndarray], float]
 
@@ -47,7 +51,19 @@ CANDIDATES: list[tuple[str, Loss]] = [
 ]
 
 
-def main() -> int:
+def main(argv: list[str]) -> int:
+    if "--burn" in argv:
+        k = argv.index("--burn")
+        start, duration = float(argv[k + 1]), float(argv[k + 2])
+
+        def burn(load: str, rpm: float):
+            trace = load_preset(load, rpm)
+            if load != "full":
+                return trace
+            combustion = replace(trace.combustion, start_deg=start, duration_deg=duration)
+            return replace(trace, combustion=combustion)
+
+        skirt_calibration.load_preset = burn  # the calibration's loads, at equal IMEP
     traces = {}
     for load, rpm in POINTS:
         for off in OFFSETS:
@@ -75,4 +91,4 @@ def main() -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(main(sys.argv))
