@@ -159,9 +159,9 @@ def grid_flooded_rough():
         yield {"clearance": c, "sigma_skirt": s1, "sigma_liner": 0.4e-6}
 
 
-# The mass-conserving film's eccentricities do not repeat near the gas-exchange TDC
-# (docs/validation.md, "The skirt's oil supply"), while its power repeats to 0.3 %:
-# its cycles are compared to just under a clearance, and the last cycle's power scored.
+# The mass-conserving film's motion does not repeat from cycle to cycle (at part load
+# by up to 1.4 C, its power by 0.2-1.8 %: docs/validation.md, "The skirt's oil
+# supply"): its cycles are compared to just under a clearance, the last one scored.
 MASS_CONSERVING = replace(TREND, cycle_tol=0.99, max_cycles=6)
 
 
