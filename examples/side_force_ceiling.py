@@ -15,16 +15,13 @@ Wiebe start [deg ATDC] and duration [deg], at the same peak pressure.
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
-import skirt_calibration
-from skirt_calibration import OFFSETS, POINTS, state_at
+from skirt_calibration import OFFSETS, POINTS, score, state_at
 
-from solver import paper
 from solver.presets import load_preset
 
 Loss = Callable[[np.ndarray, np.ndarray], float]
@@ -52,41 +49,36 @@ CANDIDATES: list[tuple[str, Loss]] = [
 
 
 def main(argv: list[str]) -> int:
+    preset = load_preset
     if "--burn" in argv:
         k = argv.index("--burn")
         start, duration = float(argv[k + 1]), float(argv[k + 2])
 
-        def burn(load: str, rpm: float):
+        def preset(load: str, rpm: float):
             trace = load_preset(load, rpm)
             if load != "full":
                 return trace
             combustion = replace(trace.combustion, start_deg=start, duration_deg=duration)
             return replace(trace, combustion=combustion)
 
-        skirt_calibration.load_preset = burn  # the calibration's loads, at equal IMEP
     traces = {}
     for load, rpm in POINTS:
         for off in OFFSETS:
-            state = state_at(load, rpm, off)
+            state = state_at(load, rpm, off, preset)
             f = np.abs(np.asarray(state.forces.side_force, float))
             traces[load, rpm, off] = (f, np.abs(np.asarray(state.kin.Yd, float)))
     print("| loss | signs | part-load savings >= 15 % | 4000 rpm 25 mm full / part [%] |")
     print("| --- | --- | --- | --- |")
     for label, loss in CANDIDATES:
-        signs, rates = 0, {}
-        for load, rpm in POINTS:
-            base = loss(*traces[load, rpm, 0.0])
-            row = [100.0 * (base - loss(*traces[load, rpm, off])) / base for off in OFFSETS[1:]]
-            rates[load, rpm] = row
-            for off, ours in zip(OFFSETS[1:], row, strict=True):
-                signs += math.isfinite(ours) and (ours > 0) == (paper.table3_at(load, rpm, off) > 0)
-        part_low = sum(
-            rates["part", rpm][OFFSETS[1:].index(off)] >= 15.0
-            for rpm in (1500, 2000)
-            for off in (12.0, 15.0, 20.0)
+        losses = {
+            f"{load} {rpm}": [loss(*traces[load, rpm, off]) for off in OFFSETS]
+            for load, rpm in POINTS
+        }
+        res = score({}, losses)  # scored as a skirt is (its share is meaningless here)
+        full, part = res["penalty_4000_25"]
+        print(
+            f"| {label} | {res['signs']}/48 | {res['part_low_ok']}/6 | {full:+.1f} / {part:+.1f} |"
         )
-        full, part = rates["full", 4000][-1], rates["part", 4000][-1]
-        print(f"| {label} | {signs}/48 | {part_low}/6 | {full:+.1f} / {part:+.1f} |")
     return 0
 
 

@@ -44,9 +44,10 @@ FIT_RPM = (1500, 3000)
 RINGS_2000_FULL_W = 111.0  # the ring pack at 2000 rpm full load, 0 mm (validation.md)
 
 
-def pressure_at(load: str, rpm: float, offset_mm: float):
-    """The load at equal IMEP: full load holds the IMEP its peak gives at 0 mm."""
-    trace = load_preset(load, rpm)
+def pressure_at(load: str, rpm: float, offset_mm: float, preset=load_preset):
+    """The load at equal IMEP: full load holds the IMEP its peak gives at 0 mm;
+    ``preset(load, rpm)`` gives the load's trace at 0 mm."""
+    trace = preset(load, rpm)
     if load != "full" or offset_mm == 0.0:
         return trace
     geom = crank_geometry(PAPER_L4.crank_train, 0.0)
@@ -55,8 +56,8 @@ def pressure_at(load: str, rpm: float, offset_mm: float):
     return replace(trace, target=ImepTarget(imep))
 
 
-def state_at(load: str, rpm: float, offset_mm: float):
-    op = OperatingPoint(rpm * math.pi / 30.0, pressure_at(load, rpm, offset_mm))
+def state_at(load: str, rpm: float, offset_mm: float, preset=load_preset):
+    op = OperatingPoint(rpm * math.pi / 30.0, pressure_at(load, rpm, offset_mm, preset))
     case = Case(PAPER_L4, op, offset_mm * 1e-3, Options(crank_step_deg=STEP_DEG, components=()))
     return crank_train_state(case)[0]
 
