@@ -48,19 +48,25 @@ CANDIDATES: list[tuple[str, Loss]] = [
 ]
 
 
+def burn_preset(start: float, duration: float):
+    """The load presets with the full load's Wiebe start [deg ATDC] and duration [deg]
+    replaced, at the same peak pressure."""
+
+    def preset(load: str, rpm: float):
+        trace = load_preset(load, rpm)
+        if load != "full":
+            return trace
+        combustion = replace(trace.combustion, start_deg=start, duration_deg=duration)
+        return replace(trace, combustion=combustion)
+
+    return preset
+
+
 def main(argv: list[str]) -> int:
     preset = load_preset
     if "--burn" in argv:
         k = argv.index("--burn")
-        start, duration = float(argv[k + 1]), float(argv[k + 2])
-
-        def preset(load: str, rpm: float):
-            trace = load_preset(load, rpm)
-            if load != "full":
-                return trace
-            combustion = replace(trace.combustion, start_deg=start, duration_deg=duration)
-            return replace(trace, combustion=combustion)
-
+        preset = burn_preset(float(argv[k + 1]), float(argv[k + 2]))
     traces = {}
     for load, rpm in POINTS:
         for off in OFFSETS:

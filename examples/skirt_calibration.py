@@ -155,8 +155,8 @@ def grid_crown():
     for c in (20e-6, 25e-6):
         yield {"clearance": c, "crown": 0.5, "oil_film": 4e-6}
     for film, (s1, s2) in [(2e-6, (0.8e-6, 0.6e-6)), (1e-6, (1.2e-6, 0.8e-6))]:
-        yield {"clearance": 20e-6, "crown": 0.5, "oil_film": film, "sigma_skirt": s1,
-               "sigma_liner": s2}  # fmt: skip
+        rough = {"sigma_skirt": s1, "sigma_liner": s2}
+        yield {"clearance": 20e-6, "crown": 0.5, "oil_film": film, **rough}
 
 
 def grid_flooded_rough():
