@@ -66,8 +66,9 @@ with the gap), the asperity stiffness analytically, Broyden updates between
 fresh ones; a step that fails is retried in substeps. From rest, a warm-up pass
 (the cycle at a coarse step, its end at the case's step) brings the skirt near
 its periodic motion; then whole cycles are repeated until the eccentricity trace
-changes by less than ``cycle_tol * C``; the result reports the cycles and that
-change.
+changes by less than ``cycle_tol * C`` (the first cycle's end against the
+warm-up's: one cycle where the warm-up has already found the periodic state); the
+result reports the cycles and that change.
 
 The film of a land, its PSOR solve (the average Reynolds equation of
 :mod:`solver.lubrication.reynolds`, discretised the same way), its integrals
@@ -367,7 +368,12 @@ class SkirtNumerics:
         arc's (1 deg, against 60 x 40: 24 x 40 within 0.1 % at 2000 rpm full load,
         1500 rpm part load and 4000 rpm full load; 40 x 24 up to 1.6 % off)
     cycle_tol : cycles repeat until the largest change of ``e_t``, ``e_b`` between two
-        cycles is at most ``cycle_tol * C`` [-]
+        cycles is at most ``cycle_tol * C`` [-]; after a warm-up (the Reynolds film
+        of a rigid skirt) the first cycle's last 10 deg are held against the
+        warm-up's: the cycle that ends where it started is the periodic one, and is
+        kept (74 operating points, 1000-5500 rpm, both loads, 0-25 mm: every one
+        ended within 4.6e-4 C of the warm-up, and its power within 1.6e-4 of the
+        third cycle's); otherwise whole cycles are compared
     max_cycles : cycles allowed before :class:`ConvergenceError` [-]
     newton_tol : a crank step is converged when the Newton correction moves the
         eccentricities by at most ``newton_tol * C`` [-]; 1e-5 because the tilt is
@@ -386,8 +392,8 @@ class SkirtNumerics:
         cycles that are compared [deg]; skipped unless at least twice the case's
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
         and its end by far less (the films damp the transient within the cycle),
-        so with the warm-up two cycles at the case's step usually agree where three
-        were needed
+        so with the warm-up one cycle at the case's step usually ends where it
+        started, where three were needed from rest
     warmup_tail_deg : the warm-up's last part, before the cycle's end, at the
         case's step [deg]: the coarse pass is off the periodic motion by its own
         step error (at 4 deg, 3e-3 C at its end), which this much of the case's step
@@ -1523,7 +1529,9 @@ def solve_skirt(
     From rest, a first pass over the cycle at ``warmup_step_deg`` (when that is at
     least twice the case's step), its last ``warmup_tail_deg`` at the case's step,
     brings the skirt near its periodic motion; then
-    whole cycles at the case's step until two in a row agree. Returns the series of
+    whole cycles at the case's step until two in a row agree, or (the Reynolds film
+    of a rigid skirt) the first ends as the warm-up did: its last
+    ``_END_WINDOW_DEG`` within ``cycle_tol * C`` of the warm-up's. Returns the series of
     :data:`solver.result.SERIES` (``skirt_*``), the cycle-mean friction power
     ``|F_f dY/dt|`` and the friction work per cycle, the slap energy in ``extras``
     and the cycle count (the compared cycles; the warm-up apart) and residual in
@@ -1569,13 +1577,16 @@ def solve_skirt(
     stride = round(num.warmup_step_deg / math.degrees(state.step))
     tail = min(n, round(num.warmup_tail_deg / math.degrees(state.step)))
     warmup = 0
+    tail_end: np.ndarray | None = None
     if stride >= 2 and n - tail >= 4 * stride:
         # every stride-th instant, ending where the tail at the case's step begins
         idx = np.arange((n - tail - 1) % stride, n - tail, stride)
         march.cycle(crank[idx], loads[:, idx], stride * dt, 0)
         march.restart()
-        march.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
+        tail_e = march.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)["e"]
         warmup = 1
+        if tail >= 2 and not (model.mc or model.compliant):
+            tail_end = tail_e[-_end_window(state.step, tail) :]
     previous: np.ndarray | None = None
     residual = math.inf
     cycles = 0
@@ -1587,6 +1598,12 @@ def solve_skirt(
             residual = float(np.max(np.abs(tr["e"] - previous))) / clear
             if residual <= num.cycle_tol:
                 break
+        elif tail_end is not None:
+            # the first cycle after the warm-up: its end against the warm-up's, the
+            # state the cycle started from (docs/model.md §Cycle iteration)
+            residual = float(np.max(np.abs(tr["e"][-tail_end.shape[0] :] - tail_end))) / clear
+            if residual <= num.cycle_tol:
+                break
         previous = tr["e"]
     else:
         raise ConvergenceError(
@@ -1596,6 +1613,16 @@ def solve_skirt(
     model.stats.t_total = time.perf_counter() - t_start
     balances = model.balances() if model.mc else {}
     return _result(state, params, tr, cycles, residual, model.stats, warmup, balances)
+
+
+_END_WINDOW_DEG = 10.0
+"""The end of the cycle compared with the warm-up's for the one-cycle test [deg]."""
+
+
+def _end_window(step: float, tail: int) -> int:
+    """Instants in the last ``_END_WINDOW_DEG`` of the cycle at the step ``step``
+    [rad], at least two (the state and its rate), at most the warm-up's tail."""
+    return max(2, min(tail, round(_END_WINDOW_DEG / math.degrees(step))))
 
 
 class _March:

@@ -345,6 +345,37 @@ def test_the_warm_up_saves_a_cycle_and_changes_the_result_within_the_tolerance()
     assert warm.power_loss == pytest.approx(cold.power_loss, rel=1e-3)
 
 
+def test_after_the_warm_up_one_cycle_that_ends_where_it_started_is_the_periodic_one():
+    # 2 deg against the 4 deg warm-up step: a warm-up whose last 180 deg are at 2 deg
+    state = crank_state(2000, "part", 0.0, 2.0)
+    one = solve_skirt(state, numerics=FAST)
+    assert one.convergence["warmup_cycles"] == 1.0
+    assert one.convergence["cycles"] == 1.0
+    assert one.convergence["residual"] <= FAST.cycle_tol
+    # without the warm-up's tail at the case's step there is no end to hold the first
+    # cycle against, and whole cycles are compared until two agree
+    whole = solve_skirt(state, numerics=replace(FAST, warmup_tail_deg=0.0))
+    assert whole.convergence["cycles"] >= 2
+    # the two answers are one periodic motion: within the tolerance of the traces'
+    # comparison (twice it: each is that far from the periodic one), and the power
+    # within 1e-3 (the comparison's 1e-3 C moves the films by about 1e-3 of themselves)
+    for key in ("skirt_e_top", "skirt_e_bottom"):
+        change = np.max(np.abs(one.series[key] - whole.series[key]))
+        assert change <= 2 * FAST.cycle_tol * C, key
+    assert one.power_loss == pytest.approx(whole.power_loss, rel=1e-3)
+
+
+def test_a_first_cycle_that_does_not_end_where_it_started_goes_on_to_whole_cycles():
+    state = crank_state(2000, "part", 0.0, 2.0)
+    end = solve_skirt(state, numerics=FAST).convergence["residual"]
+    # a tenth of the first cycle's end change: the first cycle is not kept, and the
+    # second, compared whole, cannot agree with it that closely (they differ by about
+    # the end change, the steps' Newton tolerance adding up over the cycle)
+    strict = replace(FAST, cycle_tol=0.1 * end, max_cycles=2)
+    with pytest.raises(ConvergenceError, match="did not repeat within 2 cycles"):
+        solve_skirt(state, numerics=strict)
+
+
 def test_a_newton_iteration_that_cannot_converge_raises():
     with pytest.raises(ConvergenceError, match="Newton did not converge"):
         solve_skirt(crank_state(2000, "full", 0.0, 5.0),
