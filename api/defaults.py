@@ -206,8 +206,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "skirt.film",
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
-        "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (2 and 1 deg), "
-        "whose motion need not repeat from cycle to cycle at part load "
+        "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (a case at 1 deg "
+        "in 30-50 s), whose path can alternate over part of the cycle, so its cycles also "
+        "end when its power repeats to 1e-3 three times running "
         "(docs/validation.md, The skirt's oil supply: the mass-conserving film)",
     ),
     Default(

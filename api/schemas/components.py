@@ -235,8 +235,9 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.film"),
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
-        "fed by the oil on the liner; 10-70x slower, and at part load its motion may not "
-        "repeat from cycle to cycle: the case then fails, naming the cycle's change)",
+        "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg; its path can "
+        "alternate over part of the cycle, so its cycles end when the trace repeats or "
+        "when the cycle's friction power has repeated to 1e-3 three times running)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),

@@ -145,6 +145,10 @@ class SkirtConvergence(_Section):
 
     cycles: float | None = _opt("Cycles marched to periodicity [-]")
     residual: float | None = _opt("Periodicity residual of the last cycle [-]")
+    power_change: float | None = _opt(
+        "Relative change of the cycle's friction power from the cycle before, when two or "
+        "more were compared [-]"
+    )
     warmup_cycles: float | None = _opt("Cycles of the warm-up pass before them [-]")
     steps: float | None = _opt("Time steps of the last cycle [-]")
     newton_mean: float | None = _opt("Newton iterations per step, mean [-]")

@@ -84,6 +84,7 @@ arrival; summed per cycle.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -399,6 +400,13 @@ class SkirtNumerics:
         step error (at 4 deg, 3e-3 C at its end), which this much of the case's step
         damps (to 1e-4 - 3e-4 C at 2000 and 4000 rpm full, 1500 rpm part load,
         starved; 120 deg left 2e-3 C); the warm-up costs about 0.4 cycle
+    power_tol : the mass-conserving film's cycles are also done when the cycle's
+        friction power has changed by at most ``power_tol`` (relative) three times
+        running, whatever the trace does [-]: its path can take one of two ways over
+        part of the cycle while the power repeats (the skirt alone at 2000 rpm, 1 deg:
+        part load ends at cycle 6, full load at 5, 6.5e-5 off the power it settles to
+        by cycle 11). Three, not two: in a full case at part load the power wanders by
+        up to 1 % from cycle to cycle, and once changed by 1.1e-3 and 1.0e-3 in a row
     """
 
     n_circumferential: int = 24
@@ -412,12 +420,14 @@ class SkirtNumerics:
     scheme: Literal["bdf2", "euler"] = "bdf2"
     warmup_step_deg: float = 4.0
     warmup_tail_deg: float = 180.0
+    power_tol: float = 1e-3
 
     def __post_init__(self) -> None:
         if self.n_circumferential < 4 or self.n_axial < 4:
             raise InputError("skirt.grid", (self.n_circumferential, self.n_axial), ">= 4 x 4")
         _positive("skirt.cycle_tol", self.cycle_tol, 1.0)
         _positive("skirt.newton_tol", self.newton_tol, 1.0)
+        _positive("skirt.power_tol", self.power_tol, 1.0)
         if self.max_cycles < 2 or self.max_newton < 2:
             raise InputError("skirt.max_cycles", self.max_cycles, ">= 2")
         if self.scheme not in ("bdf2", "euler"):
@@ -1591,13 +1601,17 @@ def solve_skirt(
     residual = math.inf
     cycles = 0
     tr: dict[str, np.ndarray] = {}
+    powers: list[float] = []  # each cycle's mean friction power
     for cycles in range(1, num.max_cycles + 1):
         model.books[:] = 0.0
         tr = march.cycle(crank, loads, dt, cycles)
+        powers.append(float(np.mean(np.abs(tr["ff"] * loads[3]))))
         if previous is not None:
             residual = float(np.max(np.abs(tr["e"] - previous))) / clear
             if residual <= num.cycle_tol:
                 break
+            if model.mc and len(powers) >= 4 and max(_changes(powers[-4:])) <= num.power_tol:
+                break  # the power repeats, three times running, where the path need not
         elif tail_end is not None:
             # the first cycle after the warm-up: its end against the warm-up's, the
             # state the cycle started from (docs/model.md §Cycle iteration)
@@ -1606,13 +1620,26 @@ def solve_skirt(
                 break
         previous = tr["e"]
     else:
+        power = ""
+        if model.mc and len(powers) >= 2:
+            power = (
+                f"; its power changed by {_changes(powers[-2:])[0]:.1e}, tolerance "
+                f"{num.power_tol:.1e} three times running"
+            )
         raise ConvergenceError(
             f"skirt: the cycle did not repeat within {num.max_cycles} cycles (last change "
-            f"{residual:.2e} C, tolerance {num.cycle_tol:.1e} C)"
+            f"{residual:.2e} C, tolerance {num.cycle_tol:.1e} C{power})"
         )
     model.stats.t_total = time.perf_counter() - t_start
     balances = model.balances() if model.mc else {}
+    if len(powers) >= 2:  # the cycle's power against the one before
+        balances = {**balances, "power_change": _changes(powers[-2:])[0]}
     return _result(state, params, tr, cycles, residual, model.stats, warmup, balances)
+
+
+def _changes(powers: list[float]) -> list[float]:
+    """The relative change of each cycle's power from the one before."""
+    return [abs(b - a) / max(abs(a), 1e-300) for a, b in itertools.pairwise(powers)]
 
 
 _END_WINDOW_DEG = 10.0
@@ -1750,7 +1777,7 @@ def _result(
         "skirt_friction": tr["ff"].copy(),
         "skirt_power": power,
     }
-    if balances:
+    if "oil_throughput" in balances:  # the mass-conserving film's
         series["skirt_oil_thrust"] = tr["oil"][:, 0].copy()
         series["skirt_oil_antithrust"] = tr["oil"][:, 1].copy()
     # lateral kinetic energy; each side change (the pin crossing the bore axis) ends

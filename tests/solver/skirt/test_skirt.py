@@ -119,6 +119,8 @@ def test_inputs_out_of_range_are_refused():
         with_changes(PAPER_L4_SKIRT, no_such_field=1.0)
     with pytest.raises(InputError, match="warmup_tail_deg"):
         SkirtNumerics(warmup_tail_deg=-1.0)
+    with pytest.raises(InputError, match="power_tol"):
+        SkirtNumerics(power_tol=0.0)
 
 
 def test_the_mass_matrix_is_the_free_body_diagram():
@@ -416,6 +418,25 @@ MASS_CONSERVING = with_changes(
 """The mass-conserving film, fed 10 um below the skirt and 2 um by the oil ring."""
 MC_NUMERICS = SkirtNumerics(8, 12, max_cycles=3, cycle_tol=0.9, warmup_step_deg=0.0)
 """Three cycles on a coarse grid, whatever they change: the books, not the motion."""
+
+
+@pytest.mark.slow
+def test_the_mass_conserving_film_is_done_when_its_power_repeats_three_times_running():
+    """Its path can take one of two ways over part of the cycle while its power
+    repeats: with the trace's test out of reach (1e-9 C) the cycles end on the
+    power's, and a film held to too few cycles says how far its power was."""
+    state = crank_state(2000, "part", 0.0, 4.0)
+    numerics = replace(MC_NUMERICS, max_cycles=12, cycle_tol=1e-9)
+    result = solve_skirt(state, MASS_CONSERVING, numerics)
+    conv = result.convergence
+    assert 4 <= conv["cycles"] < numerics.max_cycles
+    assert conv["residual"] > numerics.cycle_tol
+    assert conv["power_change"] <= numerics.power_tol
+    with pytest.raises(ConvergenceError, match="its power changed by"):
+        solve_skirt(state, MASS_CONSERVING, replace(numerics, max_cycles=3))
+    # the Reynolds film's cycles are held to the trace alone
+    with pytest.raises(ConvergenceError, match="did not repeat within 3 cycles"):
+        solve_skirt(state, PAPER_L4_SKIRT, replace(numerics, max_cycles=3))
 
 
 def test_the_mass_conserving_film_takes_no_static_fill():
