@@ -369,12 +369,13 @@ class SkirtNumerics:
         arc's (1 deg, against 60 x 40: 24 x 40 within 0.1 % at 2000 rpm full load,
         1500 rpm part load and 4000 rpm full load; 40 x 24 up to 1.6 % off)
     cycle_tol : cycles repeat until the largest change of ``e_t``, ``e_b`` between two
-        cycles is at most ``cycle_tol * C`` [-]; after a warm-up (the Reynolds film
-        of a rigid skirt) the first cycle's last 10 deg are held against the
-        warm-up's: the cycle that ends where it started is the periodic one, and is
-        kept (74 operating points, 1000-5500 rpm, both loads, 0-25 mm: every one
-        ended within 4.6e-4 C of the warm-up, and its power within 1.6e-4 of the
-        third cycle's); otherwise whole cycles are compared
+        cycles is at most ``cycle_tol * C`` [-]; after a warm-up (the Reynolds film)
+        the first cycle's last 10 deg of eccentricities and deflections are held
+        against the warm-up's: the cycle that ends where it started is the periodic
+        one, and is kept (74 operating points, 1000-5500 rpm, both loads, 0-25 mm:
+        every one ended within 4.6e-4 C of the warm-up, and its power within 1.6e-4
+        of the third cycle's; 16 with compliant lands of 10 and 30 N/um: 2.7e-4 C,
+        6e-6); otherwise whole cycles are compared
     max_cycles : cycles allowed before :class:`ConvergenceError` [-]
     newton_tol : a crank step is converged when the Newton correction moves the
         eccentricities by at most ``newton_tol * C`` [-]; 1e-5 because the tilt is
@@ -1539,9 +1540,9 @@ def solve_skirt(
     From rest, a first pass over the cycle at ``warmup_step_deg`` (when that is at
     least twice the case's step), its last ``warmup_tail_deg`` at the case's step,
     brings the skirt near its periodic motion; then
-    whole cycles at the case's step until two in a row agree, or (the Reynolds film
-    of a rigid skirt) the first ends as the warm-up did: its last
-    ``_END_WINDOW_DEG`` within ``cycle_tol * C`` of the warm-up's. Returns the series of
+    whole cycles at the case's step until two in a row agree, or (the Reynolds film)
+    the first ends as the warm-up did: its last ``_END_WINDOW_DEG`` of eccentricities
+    and deflections within ``cycle_tol * C`` of the warm-up's. Returns the series of
     :data:`solver.result.SERIES` (``skirt_*``), the cycle-mean friction power
     ``|F_f dY/dt|`` and the friction work per cycle, the slap energy in ``extras``
     and the cycle count (the compared cycles; the warm-up apart) and residual in
@@ -1593,10 +1594,10 @@ def solve_skirt(
         idx = np.arange((n - tail - 1) % stride, n - tail, stride)
         march.cycle(crank[idx], loads[:, idx], stride * dt, 0)
         march.restart()
-        tail_e = march.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)["e"]
+        tail_tr = march.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
         warmup = 1
-        if tail >= 2 and not (model.mc or model.compliant):
-            tail_end = tail_e[-_end_window(state.step, tail) :]
+        if tail >= 2 and not model.mc:
+            tail_end = _end_state(tail_tr, _end_window(state.step, tail))
     previous: np.ndarray | None = None
     residual = math.inf
     cycles = 0
@@ -1615,7 +1616,8 @@ def solve_skirt(
         elif tail_end is not None:
             # the first cycle after the warm-up: its end against the warm-up's, the
             # state the cycle started from (docs/model.md §Cycle iteration)
-            residual = float(np.max(np.abs(tr["e"][-tail_end.shape[0] :] - tail_end))) / clear
+            end = _end_state(tr, tail_end.shape[0])
+            residual = float(np.max(np.abs(end - tail_end))) / clear
             if residual <= num.cycle_tol:
                 break
         previous = tr["e"]
@@ -1644,6 +1646,12 @@ def _changes(powers: list[float]) -> list[float]:
 
 _END_WINDOW_DEG = 10.0
 """The end of the cycle compared with the warm-up's for the one-cycle test [deg]."""
+
+
+def _end_state(tr: dict[str, np.ndarray], window: int) -> np.ndarray:
+    """The last ``window`` instants of the eccentricities and the lands' deflections
+    (zero for a rigid skirt) [m]: the state a cycle ends in."""
+    return np.hstack([tr["e"][-window:], tr["deflection"][-window:]])
 
 
 def _end_window(step: float, tail: int) -> int:

@@ -14,6 +14,7 @@ Tolerances and why:
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -123,6 +124,19 @@ def test_a_compliant_skirt_solves_a_cycle_at_part_load():
     res = solve_skirt(state, with_changes(PAPER_L4_SKIRT, land_stiffness=30e6), FAST)
     assert math.isfinite(res.power_loss)
     assert res.power_loss > 0.0
+
+
+def test_a_compliant_land_that_ends_where_its_warm_up_did_takes_one_cycle():
+    """The one-cycle test holds the deflections as well as the eccentricities: the
+    land's give is state too (its squeeze). 2 deg against the 4 deg warm-up step."""
+    state = _state(2.0)
+    soft = with_changes(PAPER_L4_SKIRT, land_stiffness=30e6)
+    one = solve_skirt(state, soft, FAST)
+    assert one.convergence["cycles"] == 1.0
+    whole = solve_skirt(state, soft, replace(FAST, warmup_tail_deg=0.0))
+    assert whole.convergence["cycles"] >= 2
+    # one periodic motion, to the traces' tolerance (see test_skirt's rigid twin)
+    assert one.power_loss == pytest.approx(whole.power_loss, rel=1e-3)
 
 
 def test_stiffness_out_of_range_or_with_the_mass_conserving_film_is_refused():
