@@ -24,6 +24,7 @@ from solver.params import Case, InputError, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, solve_skirt, with_changes
 from solver.skirt.model import _Model
+from tests.solver.skirt.test_skirt import assert_one_periodic_motion
 
 C = PAPER_L4_SKIRT.geometry.clearance
 FAST = SkirtNumerics(n_circumferential=16, n_axial=12)
@@ -135,8 +136,7 @@ def test_a_compliant_land_that_ends_where_its_warm_up_did_takes_one_cycle():
     assert one.convergence["cycles"] == 1.0
     whole = solve_skirt(state, soft, replace(FAST, warmup_tail_deg=0.0))
     assert whole.convergence["cycles"] >= 2
-    # one periodic motion, to the traces' tolerance (see test_skirt's rigid twin)
-    assert one.power_loss == pytest.approx(whole.power_loss, rel=1e-3)
+    assert_one_periodic_motion(one, whole)
 
 
 def test_stiffness_out_of_range_or_with_the_mass_conserving_film_is_refused():

@@ -341,10 +341,18 @@ def test_the_warm_up_saves_a_cycle_and_changes_the_result_within_the_tolerance()
     assert warm.convergence["warmup_cycles"] == 1.0
     assert warm.convergence["cycles"] < cold.convergence["cycles"]
     assert warm.convergence["steps"] < cold.convergence["steps"]
+    assert_one_periodic_motion(warm, cold)
+
+
+def assert_one_periodic_motion(a, b):
+    """Two answers of one periodic motion: their eccentricities within the tolerance
+    of the traces' comparison (twice it: each is that far from the periodic one), the
+    power within 1e-3 (the comparison's 1e-3 C moves the films by about 1e-3 of
+    themselves)."""
     for key in ("skirt_e_top", "skirt_e_bottom"):
-        change = np.max(np.abs(warm.series[key] - cold.series[key]))
+        change = np.max(np.abs(a.series[key] - b.series[key]))
         assert change <= 2 * FAST.cycle_tol * C, key
-    assert warm.power_loss == pytest.approx(cold.power_loss, rel=1e-3)
+    assert a.power_loss == pytest.approx(b.power_loss, rel=1e-3)
 
 
 def test_after_the_warm_up_one_cycle_that_ends_where_it_started_is_the_periodic_one():
@@ -358,13 +366,7 @@ def test_after_the_warm_up_one_cycle_that_ends_where_it_started_is_the_periodic_
     # cycle against, and whole cycles are compared until two agree
     whole = solve_skirt(state, numerics=replace(FAST, warmup_tail_deg=0.0))
     assert whole.convergence["cycles"] >= 2
-    # the two answers are one periodic motion: within the tolerance of the traces'
-    # comparison (twice it: each is that far from the periodic one), and the power
-    # within 1e-3 (the comparison's 1e-3 C moves the films by about 1e-3 of themselves)
-    for key in ("skirt_e_top", "skirt_e_bottom"):
-        change = np.max(np.abs(one.series[key] - whole.series[key]))
-        assert change <= 2 * FAST.cycle_tol * C, key
-    assert one.power_loss == pytest.approx(whole.power_loss, rel=1e-3)
+    assert_one_periodic_motion(one, whole)
 
 
 def test_a_first_cycle_that_does_not_end_where_it_started_goes_on_to_whole_cycles():
