@@ -1606,7 +1606,7 @@ def solve_skirt(
     for cycles in range(1, num.max_cycles + 1):
         model.books[:] = 0.0
         tr = march.cycle(crank, loads, dt, cycles)
-        powers.append(float(np.mean(np.abs(tr["ff"] * loads[3]))))
+        powers.append(float(np.mean(friction_power(tr["ff"], loads[3]))))
         if previous is not None:
             residual = float(np.max(np.abs(tr["e"] - previous))) / clear
             if residual <= num.cycle_tol:
@@ -1637,6 +1637,11 @@ def solve_skirt(
     if len(powers) >= 2:  # the cycle's power against the one before
         balances = {**balances, "power_change": _changes(powers[-2:])[0]}
     return _result(state, params, tr, cycles, residual, model.stats, warmup, balances)
+
+
+def friction_power(friction: np.ndarray, piston_speed: np.ndarray) -> np.ndarray:
+    """The skirt's friction power ``|F_f dY/dt|`` at each instant [W]."""
+    return np.abs(friction * piston_speed)
 
 
 def _changes(powers: list[float]) -> list[float]:
@@ -1768,7 +1773,7 @@ def _result(
     L, a, b = g.length, g.pin_height, g.cg_height
     e, v = tr["e"], tr["v"]
     yd = np.asarray(state.kin.Yd, float)
-    power = np.abs(tr["ff"] * yd)
+    power = friction_power(tr["ff"], yd)
     cycle_time = state.cycle_time
     power_loss = float(np.mean(power))
     # the samples are periodic and uniform: the rectangle rule is the trapezoidal rule
