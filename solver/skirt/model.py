@@ -378,9 +378,13 @@ class SkirtNumerics:
         6e-6); otherwise whole cycles are compared
     max_cycles : cycles allowed before :class:`ConvergenceError` [-]
     newton_tol : a crank step is converged when the Newton correction moves the
-        eccentricities by at most ``newton_tol * C`` [-]; 1e-5 because the tilt is
-        nearly free at low load and step errors add up: at 1e-4 the trace still
-        changed by 3e-3 C from cycle to cycle after eight cycles
+        eccentricities by at most ``newton_tol * C`` [-], and that last correction is
+        taken (the Reynolds film); the tilt is nearly free at low load and step errors
+        add up: at 1e-4 the trace still changed by 3e-3 C from cycle to cycle after
+        eight cycles. 5e-6 with the last correction taken against 1e-5 without it, on
+        42 points (1000-5500 rpm, both loads, 0-25 mm, starved, compliant) held against
+        1e-7: power within 6.4e-5 (was 1.3e-4), trace within 6.1e-4 C (was 1.2e-3 C),
+        1.68 iterations a step (was 1.91)
     max_newton : Newton iterations allowed per crank step (and per substep) [-]
     reynolds_rtol : PSOR tolerance: estimated error over the higher of the two lands'
         last peak pressures (the land with the lower peak is solved to the same
@@ -414,7 +418,7 @@ class SkirtNumerics:
     n_axial: int = 40
     cycle_tol: float = 1e-3
     max_cycles: int = 12
-    newton_tol: float = 1e-5
+    newton_tol: float = 5e-6
     max_newton: int = 40
     reynolds_rtol: float = 1e-5
     refresh_ratio: float = 1.25
@@ -1508,7 +1512,14 @@ class _Stepper:
                 self.last_iters = it + 1
                 model.stats.newton += it + 1
                 model.stats.max_newton = max(model.stats.max_newton, it + 1)
-                return ek, vk, evals, f
+                if model.mc:  # its stored oil belongs to the gap it was solved on
+                    return ek, vk, evals, f
+                # the last correction taken: the state carried on is off the step's
+                # solution by about the square of it, and so the next step's
+                # extrapolated start is good enough for one iteration more often
+                # (the forces are those at ek, within the tolerance of it)
+                vk = vk + step
+                return e_hist + bdt * vk, vk, evals, f
             lam = _limit(model, bdt * step, evals)
             prev_r, prev_v, r_prev = r, vk, r_norm
             vk = vk + lam * step

@@ -386,6 +386,24 @@ def test_a_newton_iteration_that_cannot_converge_raises():
                     numerics=replace(FAST, max_newton=2, newton_tol=1e-12))  # fmt: skip
 
 
+@pytest.mark.parametrize(("rpm", "load"), [(2000, "part"), (4000, "full")])
+def test_the_default_newton_tolerance_is_far_inside_the_cycle_tolerance(rpm, load):
+    """Each step taking its last correction (its error about the square of that), the
+    default tolerance against one 50 times tighter: the cycle within a tenth of the
+    cycles' comparison (measured 6e-5 C at part load, where the tilt is nearly free),
+    the power within 1e-4, far under the 2e-4 the step's halving moves it (measured
+    3e-6)."""
+    state = crank_state(rpm, load, 0.0, 2.0)
+    default = solve_skirt(state, numerics=FAST)
+    tight = solve_skirt(state, numerics=replace(FAST, newton_tol=1e-7))
+    for key in ("skirt_e_top", "skirt_e_bottom"):
+        change = np.max(np.abs(default.series[key] - tight.series[key]))
+        assert change <= 0.1 * FAST.cycle_tol * C, key
+    assert default.power_loss == pytest.approx(tight.power_loss, rel=1e-4)
+    # and the tighter tolerance costs more iterations a step
+    assert default.convergence["newton_mean"] < tight.convergence["newton_mean"]
+
+
 def test_slap_energy_takes_the_largest_lateral_energy_of_each_crossing():
     x = np.array([1.0, 1.0, -1.0, -1.0, -1.0, 1.0])
     ke = np.array([0.1, 0.2, 3.0, 0.5, 0.4, 2.0])
