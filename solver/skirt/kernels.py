@@ -839,13 +839,21 @@ def skirt_forces_ref(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _sk_band_cholesky(band, m):
+def _sk_band_cholesky(band, m, live):
     """In-place Cholesky of an SPD band matrix, rows ``band[r, t] = A[r, r - m + t]``
-    (lower band, ``t = m`` the diagonal). Returns False on a non-positive pivot."""
+    (lower band, ``t = m`` the diagonal). Returns False on a non-positive pivot.
+
+    A row that is not ``live`` is the identity's, and no live row couples to it: its
+    row and column of the factor are the identity's too (every product into them has
+    a zero factor), so they are skipped (the cavitated nodes, about half a land)."""
     n = band.shape[0]
     for r in range(n):
+        if not live[r]:
+            continue
         c0 = max(0, r - m)
         for c in range(c0, r + 1):
+            if not live[c]:
+                continue
             s = band[r, c - r + m]
             q0 = max(c0, c - m)
             for q in range(q0, c):
@@ -860,15 +868,20 @@ def _sk_band_cholesky(band, m):
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
-def _sk_band_solve(band, m, x):
-    """Solve ``L L^T x = b`` in place with the factor of :func:`_sk_band_cholesky`."""
+def _sk_band_solve(band, m, x, live):
+    """Solve ``L L^T x = b`` in place with the factor of :func:`_sk_band_cholesky`
+    (``b`` zero on the rows that are not ``live``, which stay zero)."""
     n = band.shape[0]
     for r in range(n):
+        if not live[r]:
+            continue
         s = x[r]
         for q in range(max(0, r - m), r):
             s -= band[r, q - r + m] * x[q]
         x[r] = s / band[r, m]
     for r in range(n - 1, -1, -1):
+        if not live[r]:
+            continue
         s = x[r]
         for q in range(r + 1, min(n, r + m + 1)):
             s -= band[q, r - q + m] * x[q]
@@ -904,9 +917,11 @@ def skirt_jacobian(
     m = min(mi, mj)
     band = np.zeros((n, m + 1))
     free = np.zeros((nx, nz), np.bool_)
+    live = np.zeros(n, np.bool_)
     for i in range(1, nx - 1):
         for j in range(1, nz - 1):
             free[i, j] = p[i, j] > 0.0
+            live[(i - 1) * si + (j - 1) * sj] = free[i, j]
     for i in range(1, nx - 1):
         for j in range(1, nz - 1):
             r = (i - 1) * si + (j - 1) * sj
@@ -922,7 +937,7 @@ def skirt_jacobian(
                 band[r, m - sj] = -azm
             if i > 1 and free[i - 1, j]:
                 band[r, m - si] = -axm
-    if not _sk_band_cholesky(band, m):
+    if not _sk_band_cholesky(band, m, live):
         return SINGULAR
     # right sides: -(fe - fw) - g per input, fe = content wx / 2 per unit speed
     rhs = np.zeros((5, n))
@@ -975,7 +990,7 @@ def skirt_jacobian(
     units[:] = 0.0
     for q in range(5):
         x = rhs[q]
-        _sk_band_solve(band, m, x)
+        _sk_band_solve(band, m, x, live)
         for i in range(1, nx - 1):
             for j in range(1, nz - 1):
                 val = x[(i - 1) * si + (j - 1) * sj]
