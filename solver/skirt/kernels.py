@@ -55,7 +55,10 @@ it: part of this file, so that a change there rebuilds this file's numba cache."
 # solver.lubrication.roughness.PatirChengRow in order. ``F_5/2``, ``F_3/2``
 # come from ``skirt_gt_table``: the closed forms of roughness.greenwood_tripp
 # tabulated once on a fine grid, cubic Hermite between nodes with the exact
-# slopes ``F_n' = -n F_(n-1)``, the binomial expansion below the table.
+# slopes ``F_n' = -n F_(n-1)``, the binomial expansion below the table. The
+# Patir-Cheng fits and phi_f, which the film and its integrals take at every node
+# and face of every Newton iteration, come from ``skirt_fit_table``: a cubic a cell,
+# 1e-9 of the fits, at a fifth of their cost (each fit is an exp or a power).
 
 SKIRT_ROW = 15
 """Fields of one Patir-Cheng row: weight, form, C, r, A1, alpha1..3, A2, A3,
@@ -218,6 +221,124 @@ def _sk_gt(table, order, H):
     )
 
 
+_SK_FIT_H0 = 0.5
+_SK_FIT_FINE = 128.0  # cells a unit of H to H = 16.5 (5 and 7, the fits' branch ends,
+_SK_FIT_N_FINE = 2048  # are nodes), then 4 a unit to H = 272.5
+_SK_FIT_H1 = _SK_FIT_H0 + _SK_FIT_N_FINE / _SK_FIT_FINE
+_SK_FIT_COARSE = 4.0
+_SK_FIT_N = _SK_FIT_N_FINE + 1024
+SKIRT_FITS = 6
+"""The tabulated fits: phi_x, phi_z, the shear-flow fit, the shear-stress fit, phi_fp
+(of the Patir-Cheng rows given) and phi_f."""
+_SK_FIT_CACHE: dict[bytes, np.ndarray] = {}
+
+
+def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
+    """The skirt's flow and shear factors of ``H >= 0.5`` as cubics, shape
+    ``(SKIRT_FITS, cells, 4)`` (built once for each pair of rows).
+
+    Each cell's cubic in ``u = 0 .. 1`` goes through the kernels' own fits at
+    ``u = 0, 1/3, 2/3, 1``, each taken from inside the cell (so a cell at a branch's
+    end has that branch's cubic): the error is ``h^4 f4 max|prod(u - u_i)| / 4!``,
+    about ``5e-4 h^4 f4`` with ``f4`` the fourth derivative. A cell where a row's fit
+    crosses zero (the clamp ``max(phi, 0)``, a kink no cubic follows) holds NaN, and
+    there the fits are evaluated as they are, as they are off the table
+    (:func:`_sk_fit`)."""
+    key = rows_x.tobytes() + b"|" + rows_z.tobytes()
+    if key not in _SK_FIT_CACHE:
+        _SK_FIT_CACHE[key] = _fit_table(rows_x, rows_z)
+    return _SK_FIT_CACHE[key]
+
+
+def _fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
+    k = np.arange(_SK_FIT_N, dtype=float)
+    fine = k < _SK_FIT_N_FINE
+    left = np.where(
+        fine, _SK_FIT_H0 + k / _SK_FIT_FINE, _SK_FIT_H1 + (k - _SK_FIT_N_FINE) / _SK_FIT_COARSE
+    )
+    width = np.where(fine, 1.0 / _SK_FIT_FINE, 1.0 / _SK_FIT_COARSE)
+    right = left + width
+    u = np.array([0.0, 1.0 / 3.0, 2.0 / 3.0, 1.0])
+    H = left[:, None] + width[:, None] * u[None, :]
+    H[:, 0] = np.nextafter(left, np.inf)
+    H[:, 3] = np.nextafter(right, -np.inf)
+    values = np.empty((SKIRT_FITS, _SK_FIT_N, 4))
+    _sk_fit_values(H, rows_x, rows_z, values)
+    # the cubic through the four points: its coefficients of 1, u, u^2, u^3
+    vander = np.vander(u, 4, increasing=True)
+    coefficients = np.linalg.solve(vander, values.reshape(-1, 4).T).T
+    table = np.ascontiguousarray(coefficients.reshape(SKIRT_FITS, _SK_FIT_N, 4))
+    # the cells where a row's pressure or pressure-shear fit changes sign
+    for f, rows in ((0, rows_x), (1, rows_z), (4, rows_z)):
+        for row in rows:
+            lo, hi = _unclamped(row, left, f == 4), _unclamped(row, right, f == 4)
+            table[f, np.sign(lo) != np.sign(hi)] = np.nan
+    return table
+
+
+def _unclamped(row: np.ndarray, H: np.ndarray, pressure_shear: bool) -> np.ndarray:
+    """A row's pressure fit (or pressure-shear fit) before ``max(., 0)``."""
+    if pressure_shear:
+        return 1.0 - row[13] * np.exp(-row[14] * H)
+    if row[1] == 0.0:
+        return 1.0 - row[2] * np.exp(-row[3] * H)
+    return 1.0 + row[2] * H ** (-row[3])
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sk_fit_values(H, rows_x, rows_z, out):
+    for c in range(H.shape[0]):
+        for q in range(H.shape[1]):
+            h = H[c, q]
+            out[0, c, q] = _sk_pressure_fit(rows_x, h)
+            out[1, c, q] = _sk_pressure_fit(rows_z, h)
+            out[2, c, q] = _sk_shear_flow_fit(rows_z, h)
+            out[3, c, q] = _sk_shear_stress_fit(rows_z, h)
+            out[4, c, q] = _sk_pressure_shear_fit(rows_z, h)
+            out[5, c, q] = _sk_phi_f(h)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sk_cell(H):
+    """The cell of ``H`` in :func:`skirt_fit_table` and ``u`` in it; cell -1 off it."""
+    t = (H - _SK_FIT_H0) * _SK_FIT_FINE
+    if not t >= 0.0:
+        return -1, 0.0
+    if t < _SK_FIT_N_FINE:
+        k = int(t)
+        return k, t - k
+    t = _SK_FIT_N_FINE + (H - _SK_FIT_H1) * _SK_FIT_COARSE
+    if t < _SK_FIT_N:
+        k = int(t)
+        return k, t - k
+    return -1, 0.0
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sk_tab(fits, f, k, u):
+    """Fit ``f`` of :data:`SKIRT_FITS` in cell ``k`` at ``u`` (:func:`_sk_cell`); NaN
+    off the table and on a kink, where the caller evaluates the fit itself."""
+    if k < 0:
+        return np.nan
+    return fits[f, k, 0] + u * (fits[f, k, 1] + u * (fits[f, k, 2] + u * fits[f, k, 3]))
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sk_fit_exact(f, rows_x, rows_z, H):
+    """Fit ``f`` of :data:`SKIRT_FITS` at ``H`` evaluated as it is."""
+    if f == 0:
+        return _sk_pressure_fit(rows_x, H)
+    if f == 1:
+        return _sk_pressure_fit(rows_z, H)
+    if f == 2:
+        return _sk_shear_flow_fit(rows_z, H)
+    if f == 3:
+        return _sk_shear_stress_fit(rows_z, H)
+    if f == 4:
+        return _sk_pressure_shear_fit(rows_z, H)
+    return _sk_phi_f(H)
+
+
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_factors(H, rows_x, rows_z, share1, share2, table, out):
     """Every Patir-Cheng and Greenwood-Tripp factor of the skirt at the film ratios
@@ -282,8 +403,8 @@ def skirt_factors_ref(H, rows_x, rows_z, share1, share2, table, out):
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_film(
-    h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, kpc,
-    h_floor, h_contact, dx, dz, wx, wz, p_start,
+    h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, fits,
+    kpc, h_floor, h_contact, dx, dz, wx, wz, p_start,
     h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, eta_z, st, eta_x,
 ):  # fmt: skip
     """The film of one land at eccentricities ``e``, rates ``v`` and the liner's speed
@@ -292,7 +413,8 @@ def skirt_film(
     Nodes: gap ``h = h0 + e_t dh0 + e_b dh1``, ``H = h/sigma``; below ``h_contact``
     the mean gap ``h_T``, its slope and the asperity pressure ``kpc F_5/2(H)``
     (above: ``h``, 1, 0); the fill ``min(1, 2 h_oil / h_T)`` (``oil < 0``:
-    flooded); ``dhdt = v_t dh0 + v_b dh1``. Flow factors at ``max(H, h_floor)``.
+    flooded); ``dhdt = v_t dh0 + v_b dh1``. Flow factors at ``max(H, h_floor)``, from
+    their table ``fits`` (:func:`skirt_fit_table` of ``rows_x``, ``rows_z``).
     Faces: ``cond = phi h^3/(12 eta)`` and the content ``fill (h_T + sigma phi_s)``
     on the floored gap, ``eta`` the oil ``vis = (eta0, eta_inf, rate_c, m, thin)`` at
     the Couette rate ``|speed|/h`` of the face's two nodes, averaged (:func:`oil_cross`
@@ -328,9 +450,17 @@ def skirt_film(
                 pc[i, j] = 0.0
             rf = max(r, h_floor)
             hf[i, j] = sig * rf
-            phz[i, j] = _sk_pressure_fit(rows_z, rf)
-            phx[i, j] = phz[i, j] if same else _sk_pressure_fit(rows_x, rf)
-            a = _sk_shear_flow_fit(rows_z, rf)
+            k, u = _sk_cell(rf)  # the fits from their table (skirt_fit_table)
+            a = _sk_tab(fits, 1, k, u)
+            phz[i, j] = a if a == a else _sk_fit_exact(1, rows_x, rows_z, rf)
+            if same:
+                phx[i, j] = phz[i, j]
+            else:
+                a = _sk_tab(fits, 0, k, u)
+                phx[i, j] = a if a == a else _sk_fit_exact(0, rows_x, rows_z, rf)
+            a = _sk_tab(fits, 2, k, u)
+            if not a == a:
+                a = _sk_fit_exact(2, rows_x, rows_z, rf)
             phs = share1 * a - share2 * a
             f = 1.0
             if oil >= 0.0:
@@ -407,8 +537,8 @@ def _face_eta_ref(vis, speed, gap):
 
 
 def skirt_film_ref(
-    h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, kpc,
-    h_floor, h_contact, dx, dz, wx, wz, p_start,
+    h0, dh0, dh1, e, v, speed, sig, vis, oil, share1, share2, rows_x, rows_z, table, fits,
+    kpc, h_floor, h_contact, dx, dz, wx, wz, p_start,
     h, H, ht, slope, fill, dhdt, pc, hx, hz, cond_x, cond_z, content, eta_z, st, eta_x,
 ):  # fmt: skip
     """Reference of :func:`skirt_film`: the numpy assembly of ``solver.skirt`` with
@@ -751,7 +881,7 @@ def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_o
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_forces(
-    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z,
+    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z, fits,
     h_fs, mu, side, cos, arm, farm, dz, wx, wz, couette, poiseuille, dp,
 ):  # fmt: skip
     """Film integrals of one land at the pressure ``p``: the shear on the skirt per
@@ -787,14 +917,24 @@ def skirt_forces(
         for j in range(nz - 1):
             hzz = hz[i, j]
             r = hzz / sig
+            rc = max(r, 0.5)
+            k, u = _sk_cell(rc)  # the fits from their table (skirt_fit_table)
             fs = 0.0
             if r < h_fs:
-                a = _sk_shear_stress_fit(rows_z, max(r, 0.5))
+                a = _sk_tab(fits, 3, k, u)
+                if not a == a:
+                    a = _sk_fit_exact(3, rows_z, rows_z, rc)
                 fs = share1 * a - share2 * a
-            cou = -eta_z[i, j] * piston_speed / hzz * (_sk_phi_f(r) + fs) * dz[j] * wx[i]
+            phf = _sk_tab(fits, 5, k, u) if r >= 0.5 else np.nan
+            if not phf == phf:
+                phf = _sk_phi_f(r)
+            cou = -eta_z[i, j] * piston_speed / hzz * (phf + fs) * dz[j] * wx[i]
             if not flooded:
                 cou = cou * 0.5 * (fill[i, j + 1] + fill[i, j])
-            poi = -_sk_pressure_shear_fit(rows_z, max(r, 0.5)) * 0.5 * hzz * wx[i]
+            a = _sk_tab(fits, 4, k, u)
+            if not a == a:
+                a = _sk_fit_exact(4, rows_z, rows_z, rc)
+            poi = -a * 0.5 * hzz * wx[i]
             d = p[i, j + 1] - p[i, j]
             couette[i, j] = cou
             poiseuille[i, j] = poi
@@ -806,7 +946,7 @@ def skirt_forces(
 
 
 def skirt_forces_ref(
-    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z,
+    p, h, H, hz, fill, pc, piston_speed, sig, eta_z, flooded, share1, share2, rows_z, fits,
     h_fs, mu, side, cos, arm, farm, dz, wx, wz, couette, poiseuille, dp,
 ):  # fmt: skip
     """Reference of :func:`skirt_forces`: the numpy integrals of ``solver.skirt``."""

@@ -620,6 +620,7 @@ class _Land:
         self.rows_x = kern.skirt_rows(1.0 / s.gamma)  # phi_x(gamma) = phi_z(1/gamma)
         self.rows_z = kern.skirt_rows(s.gamma)
         self.table = kern.skirt_gt_table()
+        self.fits = kern.skirt_fit_table(self.rows_x, self.rows_z)
         # the oil at this instant, (eta0, eta_inf, rate_c, m, thin) as the kernels take
         # it (solver.lubrication.oil.FilmViscosity); the lubricant's fixed one to start
         eta = params.lubricant.viscosity
@@ -903,7 +904,7 @@ class _Land:
         kern.skirt_film(
             h0, self.dh[0], self.dh[1], e, v, speed, sig, vis,
             -1.0 if self.mc else self.oil,
-            *self.shares_s, self.rows_x, self.rows_z, self.table, self.kpc, H_FLOOR,
+            *self.shares_s, self.rows_x, self.rows_z, self.table, self.fits, self.kpc, H_FLOOR,
             _H_CONTACT, self.dx, self.dz, self.wx, self.wz, p_start,
             out.h, out.H, out.ht, out.slope, out.fill, out.dhdt, out.pc, out.hx, out.hz,
             out.cond_x, out.cond_z, out.content, out.eta_z, st, eta_x,
@@ -931,7 +932,8 @@ class _Land:
         t2 = time.perf_counter()
         f = kern.skirt_forces(
             out.p, out.h, out.H, out.hz, out.fill, out.pc, piston_speed, sig, out.eta_z,
-            self.oil < 0.0 and not self.mc, *self.shares_fs, self.rows_z, _H_FS, self.mu,
+            self.oil < 0.0 and not self.mc, *self.shares_fs, self.rows_z, self.fits, _H_FS,
+            self.mu,
             self.side,
             self.cos, self.arm, self.farm, self.dz, self.wx, self.wz,
             out.couette, out.poiseuille, out.dp,

@@ -8,7 +8,12 @@ Tolerances and why:
 * ``F_5/2``, ``F_3/2``: cubic Hermite on a 1/512 table with the exact slopes,
   error ``h^4 F''''/384``: 1e-8 relative where the asperity pressure matters
   (H < 4), 1e-12 of the largest value everywhere below the contact cut-off.
-* film, forces: built from those factors, summed in another order: 1e-10.
+* the tabulated fits (``skirt_fit_table``): a cubic a cell through four points of
+  the fit, error ``5e-4 h^4`` times the fourth derivative: 2e-9 relative (1e-8 on
+  the shear flow's exponential tail), 1e-12 of the largest value where a fit is
+  nearly zero.
+* film, forces: built from those factors, summed in another order: 1e-10 (the
+  states' films sit where the tabulated fits are within about 1e-11).
 * PSOR: the same sweeps in the same order (fastmath reassociates): same sweep
   count, 1e-10 of the peak.
 * Jacobian: banded Cholesky against a sparse LU of the same matrix: 1e-8.
@@ -18,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from numba import njit
 
 from solver.lubrication import roughness as rough
 from solver.skirt import H_FLOOR, PAPER_L4_SKIRT, SkirtNumerics
@@ -51,6 +57,47 @@ def test_the_factors_equal_the_roughness_functions(gamma):
         np.testing.assert_allclose(got[k][low], ref[k][low], rtol=1e-8, err_msg=str(k))
 
 
+@njit
+def _fits_at(fits, H, rows_x, rows_z, out):
+    """Every fit of ``SKIRT_FITS`` at ``H`` as the film and forces take them: the
+    table's cubic, the fit itself where that is NaN (off the table, on a kink)."""
+    for i in range(H.size):
+        k, u = kern._sk_cell(H[i])
+        for f in range(kern.SKIRT_FITS):
+            y = kern._sk_tab(fits, f, k, u)
+            out[f, i] = y if y == y else kern._sk_fit_exact(f, rows_x, rows_z, H[i])
+
+
+@pytest.mark.parametrize("gamma", [1.0 / 9.0, *GAMMAS])
+def test_the_tabulated_fits_equal_the_fits(gamma):
+    """The cubics of skirt_fit_table against the fits they tabulate, on 4e5 points of
+    H = 0.5 .. 300 (the table ends at 272.5): 2e-9 relative (measured 1.2e-9, at
+    H = 0.5 on the power-law fits and at H = 3+ on phi_f, where its branch for
+    1 < z < 2 has a singular fourth derivative); the shear-flow fit's tail
+    ``exp(-H/4)`` on the coarse cells (a quarter of a unit) 1e-8, measured 8e-9:
+    ``5e-4 (h/4)^4`` of itself. A row whose fit crosses zero
+    (gamma 1/9: phi_z near H = 0.93; gamma 1: phi_fp near 0.51) puts its kink's
+    cell off the table."""
+    rows_x, rows_z = kern.skirt_rows(1.0 / gamma), kern.skirt_rows(gamma)
+    fits = kern.skirt_fit_table(rows_x, rows_z)
+    assert kern.skirt_fit_table(rows_x, rows_z) is fits  # built once
+    H = np.linspace(0.5, 300.0, 400_001)
+    H = H[(H != 5.0) & (H != 7.0)]  # the branch ends: the fits take the lower branch
+    got, ref = np.empty((kern.SKIRT_FITS, H.size)), np.empty((kern.SKIRT_FITS, H.size))
+    _fits_at(fits, H, rows_x, rows_z, got)
+    _fits_at(np.full_like(fits, np.nan), H, rows_x, rows_z, ref)  # every fit as it is
+    for f in range(kern.SKIRT_FITS):
+        scale = np.abs(ref[f]).max()
+        rtol = 1e-8 if f == 2 else 2e-9  # the shear flow's e^(-H/4) on the coarse cells
+        np.testing.assert_allclose(got[f], ref[f], rtol=rtol, atol=1e-12 * scale, err_msg=str(f))
+    kinks = np.isnan(fits[:, :, 0]).sum(axis=1)
+    if gamma == 1.0:
+        assert kinks[4] == 1  # phi_fp = 1 - 1.4 exp(-0.66 H) is 0 at H = 0.51
+    # the exp-form rows of gamma 1/9 and 1/6 (C > 1) are 0 at H = 0.93 and 0.77: phi_z
+    # of those gammas, phi_x of their inverses
+    assert (kinks[1], kinks[0]) == (int(gamma <= 1.0 / 6.0), int(gamma >= 6.0))
+
+
 def _land(nx=24, nz=16, starved=False, gamma=1.0, side=-1.0):
     params = PAPER_L4_SKIRT
     if starved:
@@ -70,7 +117,7 @@ def _film_args(land, e, v, speed, p_start):
     ins = (
         land.h0, land.dh[0], land.dh[1], np.asarray(e, float), np.asarray(v, float), speed,
         land.sigma, land.vis, land.oil, *land.shares_s, land.rows_x, land.rows_z, land.table,
-        land.kpc, H_FLOOR, _H_CONTACT, land.dx, land.dz, land.wx, land.wz, p_start,
+        land.fits, land.kpc, H_FLOOR, _H_CONTACT, land.dx, land.dz, land.wx, land.wz, p_start,
     )  # fmt: skip
     return ins, outs
 
@@ -142,7 +189,7 @@ def test_forces_and_jacobian_equal_the_reference(e, v, speed, starved, gamma):
         tail = [np.zeros((nx, nz - 1)) for _ in range(3)]
         args = (
             p, h, H, hz, fill, pc, -speed, land.sigma, eta_z, land.oil < 0.0,
-            *land.shares_fs, land.rows_z, _H_FS, land.mu, land.side, land.cos, land.arm,
+            *land.shares_fs, land.rows_z, land.fits, _H_FS, land.mu, land.side, land.cos, land.arm,
             land.farm, land.dz, land.wx, land.wz,
         )  # fmt: skip
         got = kern.skirt_forces(*args, *tail)
@@ -222,7 +269,7 @@ def test_a_shear_thinning_film_shears_less_and_equals_the_reference():
         tail = [np.zeros((nx, nz - 1)) for _ in range(3)]
         args = (
             st[6], h, H, hz, fill, pc, -speed, land.sigma, film[12],
-            land.oil < 0.0, *land.shares_fs, land.rows_z, _H_FS, land.mu, land.side,
+            land.oil < 0.0, *land.shares_fs, land.rows_z, land.fits, _H_FS, land.mu, land.side,
             land.cos, land.arm, land.farm, land.dz, land.wx, land.wz,
         )  # fmt: skip
         f = (kern.skirt_forces_ref if reference else kern.skirt_forces)(*args, *tail)
