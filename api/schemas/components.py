@@ -237,7 +237,9 @@ class SkirtSchema(_Section):
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
         "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg; its path can "
         "alternate over part of the cycle, so its cycles end when the trace repeats or "
-        "when the cycle's friction power has repeated to 1e-3 three times running)",
+        "when the cycle's friction power has repeated to 1e-3 three times running; its "
+        "power moves by 3-5 % with each halving of the crank step, so it is known to "
+        "about 5 %)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),
