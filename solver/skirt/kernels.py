@@ -58,7 +58,7 @@ it: part of this file, so that a change there rebuilds this file's numba cache."
 # slopes ``F_n' = -n F_(n-1)``, the binomial expansion below the table. The
 # Patir-Cheng fits and phi_f, which the film and its integrals take at every node
 # and face of every Newton iteration, come from ``skirt_fit_table``: a cubic a cell,
-# 1e-9 of the fits, at a fifth of their cost (each fit is an exp or a power).
+# within 1e-9 of the fits, at a quarter of their cost (each fit is an exp or a power).
 
 SKIRT_ROW = 15
 """Fields of one Patir-Cheng row: weight, form, C, r, A1, alpha1..3, A2, A3,
@@ -243,7 +243,7 @@ def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
     about ``5e-4 h^4 f4`` with ``f4`` the fourth derivative. A cell where a row's fit
     crosses zero (the clamp ``max(phi, 0)``, a kink no cubic follows) holds NaN, and
     there the fits are evaluated as they are, as they are off the table
-    (:func:`_sk_fit`)."""
+    (:func:`_sk_tab`, :func:`_sk_fit_exact`)."""
     key = rows_x.tobytes() + b"|" + rows_z.tobytes()
     if key not in _SK_FIT_CACHE:
         _SK_FIT_CACHE[key] = _fit_table(rows_x, rows_z)
@@ -287,6 +287,7 @@ def _unclamped(row: np.ndarray, H: np.ndarray, pressure_shear: bool) -> np.ndarr
 
 @njit(cache=True, nogil=True, error_model="numpy")
 def _sk_fit_values(H, rows_x, rows_z, out):
+    """Every fit of :data:`SKIRT_FITS` at the points ``H`` (cells, 4) into ``out``."""
     for c in range(H.shape[0]):
         for q in range(H.shape[1]):
             h = H[c, q]

@@ -384,7 +384,8 @@ class SkirtNumerics:
         eight cycles. 5e-6 with the last correction taken against 1e-5 without it, on
         42 points (1000-5500 rpm, both loads, 0-25 mm, starved, compliant) held against
         1e-7: power within 6.4e-5 (was 1.3e-4), trace within 6.1e-4 C (was 1.2e-3 C),
-        1.68 iterations a step (was 1.91)
+        1.68 iterations a step (was 1.91). The mass-conserving film keeps its last
+        iterate (its stored oil is that gap's) at the same tolerance
     max_newton : Newton iterations allowed per crank step (and per substep) [-]
     reynolds_rtol : PSOR tolerance: estimated error over the higher of the two lands'
         last peak pressures (the land with the lower peak is solved to the same
@@ -933,9 +934,7 @@ class _Land:
         f = kern.skirt_forces(
             out.p, out.h, out.H, out.hz, out.fill, out.pc, piston_speed, sig, out.eta_z,
             self.oil < 0.0 and not self.mc, *self.shares_fs, self.rows_z, self.fits, _H_FS,
-            self.mu,
-            self.side,
-            self.cos, self.arm, self.farm, self.dz, self.wx, self.wz,
+            self.mu, self.side, self.cos, self.arm, self.farm, self.dz, self.wx, self.wz,
             out.couette, out.poiseuille, out.dp,
         )  # fmt: skip
         out.forces = LandForces(*f)
