@@ -231,11 +231,13 @@ SKIRT_FITS = 6
 """The tabulated fits: phi_x, phi_z, the shear-flow fit, the shear-stress fit, phi_fp
 (of the Patir-Cheng rows given) and phi_f."""
 _SK_FIT_CACHE: dict[bytes, np.ndarray] = {}
+_SK_FIT_CACHED = 8  # tables kept (0.6 MB each; one per surface pattern gamma in use)
 
 
 def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
     """The skirt's flow and shear factors of ``H >= 0.5`` as cubics, shape
-    ``(SKIRT_FITS, cells, 4)`` (built once for each pair of rows).
+    ``(SKIRT_FITS, cells, 4)`` (built once for each pair of rows, in about 3 ms; the
+    last few kept).
 
     Each cell's cubic in ``u = 0 .. 1`` goes through the kernels' own fits at
     ``u = 0, 1/3, 2/3, 1``, each taken from inside the cell (so a cell at a branch's
@@ -246,6 +248,8 @@ def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
     (:func:`_sk_tab`, :func:`_sk_fit_exact`)."""
     key = rows_x.tobytes() + b"|" + rows_z.tobytes()
     if key not in _SK_FIT_CACHE:
+        if len(_SK_FIT_CACHE) >= _SK_FIT_CACHED:  # a worker's memory stays bounded
+            _SK_FIT_CACHE.pop(next(iter(_SK_FIT_CACHE)))
         _SK_FIT_CACHE[key] = _fit_table(rows_x, rows_z)
     return _SK_FIT_CACHE[key]
 

@@ -98,6 +98,14 @@ def test_the_tabulated_fits_equal_the_fits(gamma):
     assert (kinks[1], kinks[0]) == (int(gamma <= 1.0 / 6.0), int(gamma >= 6.0))
 
 
+def test_a_worker_keeps_a_few_fit_tables():
+    """One table a surface pattern, the last few kept: a sweep over gamma does not grow
+    a worker's memory without bound."""
+    for gamma in np.geomspace(0.2, 5.0, 12):
+        kern.skirt_fit_table(kern.skirt_rows(1.0 / gamma), kern.skirt_rows(gamma))
+    assert len(kern._SK_FIT_CACHE) == kern._SK_FIT_CACHED
+
+
 def _land(nx=24, nz=16, starved=False, gamma=1.0, side=-1.0):
     params = PAPER_L4_SKIRT
     if starved:
