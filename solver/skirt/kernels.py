@@ -17,6 +17,7 @@ those it calls (``tests/solver/test_kernel_caches.py``).
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 from numba import njit
@@ -232,6 +233,7 @@ SKIRT_FITS = 6
 (of the Patir-Cheng rows given) and phi_f."""
 _SK_FIT_CACHE: dict[bytes, np.ndarray] = {}
 _SK_FIT_CACHED = 8  # tables kept (0.6 MB each; one per surface pattern gamma in use)
+_SK_FIT_LOCK = threading.Lock()  # a Dask worker solves cases in threads
 
 
 def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
@@ -247,11 +249,13 @@ def skirt_fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
     there the fits are evaluated as they are, as they are off the table
     (:func:`_sk_tab`, :func:`_sk_fit_exact`)."""
     key = rows_x.tobytes() + b"|" + rows_z.tobytes()
-    if key not in _SK_FIT_CACHE:
-        if len(_SK_FIT_CACHE) >= _SK_FIT_CACHED:  # a worker's memory stays bounded
-            _SK_FIT_CACHE.pop(next(iter(_SK_FIT_CACHE)))
-        _SK_FIT_CACHE[key] = _fit_table(rows_x, rows_z)
-    return _SK_FIT_CACHE[key]
+    with _SK_FIT_LOCK:
+        table = _SK_FIT_CACHE.get(key)
+        if table is None:
+            if len(_SK_FIT_CACHE) >= _SK_FIT_CACHED:  # a worker's memory stays bounded
+                _SK_FIT_CACHE.pop(next(iter(_SK_FIT_CACHE)))
+            table = _SK_FIT_CACHE[key] = _fit_table(rows_x, rows_z)
+        return table
 
 
 def _fit_table(rows_x: np.ndarray, rows_z: np.ndarray) -> np.ndarray:
