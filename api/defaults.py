@@ -208,8 +208,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
         "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (a case at 1 deg "
         "in 30-50 s), whose path can alternate over part of the cycle, so its cycles also "
-        "end when its power repeats to 1e-3 three times running, and whose power moves by "
-        "3-5 % with each halving of the step "
+        "end when its power repeats to 1e-3 three times running, or else as the mean of "
+        "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by up "
+        "to 1.2 % (full load) and 2-3.5 % (part load) with each halving of the step "
         "(docs/validation.md, The skirt's oil supply: the mass-conserving film)",
     ),
     Default(

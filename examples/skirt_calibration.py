@@ -166,10 +166,10 @@ def grid_flooded_rough():
         yield {"clearance": c, "sigma_skirt": s1, "sigma_liner": 0.4e-6}
 
 
-# The mass-conserving film's motion does not repeat from cycle to cycle (at part load
-# by up to 1.4 C, its power by 0.2-1.8 %: docs/validation.md, "The skirt's oil
-# supply"): its cycles are compared to just under a clearance, the last one scored.
-MASS_CONSERVING = replace(TREND, cycle_tol=0.99, max_cycles=6)
+# The mass-conserving film's motion varies from cycle to cycle (its power by 0.3-3 %
+# on these numerics: docs/validation.md, "The skirt's oil supply"): where neither its
+# trace nor its power repeats, a cell is the mean of four cycles after two, good to 1 %.
+MASS_CONSERVING = replace(TREND, max_cycles=8, average_cycles=4, mean_tol=0.01)
 
 
 def grid_mass_conserving():

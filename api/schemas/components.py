@@ -236,10 +236,12 @@ class SkirtSchema(_Section):
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
         "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg; its path can "
-        "alternate over part of the cycle, so its cycles end when the trace repeats or "
-        "when the cycle's friction power has repeated to 1e-3 three times running; its "
-        "power moves by 3-5 % with each halving of the crank step, so it is known to "
-        "about 5 %)",
+        "alternate over part of the cycle, so its cycles end when the trace repeats, "
+        "when the cycle's friction power has repeated to 1e-3 three times running, or "
+        "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "
+        "convergence section says so); its power moves by up to 1.2 % at full load and "
+        "2-3.5 % at part load with each halving of the crank step, so it is known to "
+        "about 3 %)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),

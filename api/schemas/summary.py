@@ -149,6 +149,16 @@ class SkirtConvergence(_Section):
         "Relative change of the cycle's friction power from the cycle before, when two or "
         "more were compared [-]"
     )
+    cycles_averaged: float | None = _opt(
+        "Mass-conserving film whose motion varies from cycle to cycle: the last cycles "
+        "averaged phase by phase into the result [-]"
+    )
+    power_spread: float | None = _opt(
+        "Of those cycles: the range of their friction powers over their mean [-]"
+    )
+    power_std_error: float | None = _opt(
+        "Of those cycles: the standard error of their mean friction power, relative [-]"
+    )
     warmup_cycles: float | None = _opt("Cycles of the warm-up pass before them [-]")
     steps: float | None = _opt("Time steps of the last cycle [-]")
     newton_mean: float | None = _opt("Newton iterations per step, mean [-]")

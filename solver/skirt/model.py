@@ -413,6 +413,13 @@ class SkirtNumerics:
         part load ends at cycle 6, full load at 5, 6.5e-5 off the power it settles to
         by cycle 11). Three, not two: in a full case at part load the power wanders by
         up to 1 % from cycle to cycle, and once changed by 1.1e-3 and 1.0e-3 in a row
+    average_cycles, mean_tol : the mass-conserving film's motion can vary from cycle
+        to cycle for good, its power by 0.3-1 % (the skirt alone at 2000 rpm full
+        load, 0.25 deg). Where neither the trace nor the power repeats, its result is
+        the mean of the last ``average_cycles`` cycles, phase by phase, once the
+        standard error of their mean power is at most ``mean_tol`` (relative), the
+        first ``_BURN_IN`` cycles left out [-]; the result names the cycles averaged,
+        their spread and that error
     """
 
     n_circumferential: int = 24
@@ -427,6 +434,8 @@ class SkirtNumerics:
     warmup_step_deg: float = 4.0
     warmup_tail_deg: float = 180.0
     power_tol: float = 1e-3
+    average_cycles: int = 8
+    mean_tol: float = 5e-3
 
     def __post_init__(self) -> None:
         if self.n_circumferential < 4 or self.n_axial < 4:
@@ -434,6 +443,9 @@ class SkirtNumerics:
         _positive("skirt.cycle_tol", self.cycle_tol, 1.0)
         _positive("skirt.newton_tol", self.newton_tol, 1.0)
         _positive("skirt.power_tol", self.power_tol, 1.0)
+        _positive("skirt.mean_tol", self.mean_tol, 1.0)
+        if self.average_cycles < 3:
+            raise InputError("skirt.average_cycles", self.average_cycles, ">= 3")
         if self.max_cycles < 2 or self.max_newton < 2:
             raise InputError("skirt.max_cycles", self.max_cycles, ">= 2")
         if self.scheme not in ("bdf2", "euler"):
@@ -559,6 +571,9 @@ two or three (docs/model.md §Skirt compliance)."""
 _THETA_TOL = 1e-9
 """Largest change of a film fraction in the last measured sweep of a converged
 mass-conserving solve [-]."""
+_BOW = 0.125
+"""The length over which the liner strip takes the oil an edge pushes ahead of it (and
+a reversing edge's outflow), over the skirt's axial spacing [-]."""
 
 
 class _Eval:
@@ -1077,67 +1092,97 @@ class _Stats:
 
 class _LinerOil:
     """The oil film on the strip of liner that one land sweeps, per column of the land,
-    on cells of the skirt's axial spacing along ``s = Y + z`` (the height below the
-    skirt top at TDC) [m]. Oil is kept as film thickness; amounts per column are
-    film times length [m^2] (times the column's width, a volume)."""
+    along ``s = Y + z`` (the height below the skirt top at TDC) [m]; amounts per
+    column are film times length [m^2] (times the column's width, a volume).
 
-    def __init__(self, nx: int, s_min: float, s_max: float, ds: float, film: float):
-        self.ds = ds
-        self.s0 = s_min
-        n = math.ceil((s_max - s_min) / ds) + 1
-        self.h = np.full((nx, n), film)
-        self.edges = s_min + ds * np.arange(n + 1)
+    The film is piecewise constant between edges. Every operation on an interval first
+    puts edges at its ends, splitting the cells it cuts (exact: a cell's film is
+    uniform), so a skirt edge that crosses a cell in several steps takes just the oil
+    it passes over and leaves none behind. Edges between cells that hold the same film
+    in every column (emptied, laid by the ring, wet from below) are dropped after each
+    step (:meth:`merge`), which keeps the cells to a few hundred."""
 
-    def _cover(self, a: float, b: float) -> np.ndarray:
-        """The share of each cell inside ``[min(a, b), max(a, b)]``."""
-        lo, hi = min(a, b), max(a, b)
+    def __init__(self, nx: int, s_min: float, s_max: float, spread: float, film: float):
+        self.spread = spread  # the length a bow of oil pushed ahead of an edge takes [m]
+        self.edges = np.array([s_min, s_max])
+        self.h = np.full((nx, 1), film)
+        self._snap = 1e-6 * spread  # an edge this near an existing one is that one
+
+    def _edge(self, s: float) -> int:
+        """The index of the edge at ``s`` (clipped to the strip), put there if new."""
         e = self.edges
-        return np.clip(np.minimum(e[1:], hi) - np.maximum(e[:-1], lo), 0.0, None) / self.ds
+        if s <= e[0]:
+            return 0
+        if s >= e[-1]:
+            return len(e) - 1
+        k = int(np.searchsorted(e, s))  # e[k - 1] < s <= e[k]
+        if e[k] - s <= self._snap:
+            return k
+        if s - e[k - 1] <= self._snap:
+            return k - 1
+        self.edges = np.insert(e, k, s)
+        self.h = np.insert(self.h, k, self.h[:, k - 1], axis=1)
+        return k
 
-    def _cell(self, s: float) -> int:
-        return min(max(int((s - self.s0) // self.ds), 0), self.h.shape[1] - 1)
+    def _cells(self, a: float, b: float) -> tuple[slice, np.ndarray]:
+        """The cells that make up ``[min(a, b), max(a, b)]`` and their lengths."""
+        lo = self._edge(min(a, b))
+        hi = self._edge(max(a, b))  # at or after lo, so lo's index stands
+        return slice(lo, hi), np.diff(self.edges[lo : hi + 1])
 
     def available(self, a: float, b: float) -> np.ndarray:
         """Oil on ``[a, b]`` per column [m^2]."""
-        return self.h @ self._cover(a, b) * self.ds
+        cells, length = self._cells(a, b)
+        return self.h[:, cells] @ length
 
     def empty(self, a: float, b: float) -> np.ndarray:
         """Take all the oil on ``[a, b]``; returns it per column [m^2]."""
-        cover = self._cover(a, b)
-        taken = self.h @ cover * self.ds
-        self.h *= 1.0 - cover
+        cells, length = self._cells(a, b)
+        taken = self.h[:, cells] @ length
+        self.h[:, cells] = 0.0
         return taken
 
     def deposit(self, a: float, b: float, amount: np.ndarray) -> None:
-        """Spread ``amount`` per column [m^2] evenly over ``[a, b]`` (into the cell of
-        ``a`` when the interval is empty)."""
-        length = abs(b - a)
-        if length <= 1e-9 * self.ds:
-            self.h[:, self._cell(a)] += amount / self.ds
-            return
-        self.h += np.outer(amount / length, self._cover(a, b))
+        """Spread ``amount`` per column [m^2] evenly over ``[a, b]`` (over
+        ``[a, a + spread]`` when the interval is empty)."""
+        if abs(b - a) <= self._snap:
+            b = a + self.spread
+        cells, length = self._cells(a, b)
+        total = float(length.sum())
+        if total <= 0.0:  # wholly off the strip: cannot happen inside its margins
+            raise AssertionError(f"liner strip: deposit at {a:.6e} m off the strip")
+        self.h[:, cells] += (amount / total)[:, None]
 
     def lay(self, a: float, b: float, film: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
         """Replace the film on ``[a, b]`` by ``film`` [m]; returns the oil removed and
         the oil laid per column [m^2]."""
-        cover = self._cover(a, b)
-        removed = self.h @ cover * self.ds
+        cells, length = self._cells(a, b)
+        removed = self.h[:, cells] @ length
         film = np.broadcast_to(np.asarray(film, float), (self.h.shape[0],))
-        self.h = self.h * (1.0 - cover) + np.outer(film, cover)
-        return removed, film * float(cover.sum()) * self.ds
+        self.h[:, cells] = film[:, None]
+        return removed, film * float(length.sum())
 
     def set_below(self, s: float, film: float) -> np.ndarray:
-        """The film of every cell wholly below ``s`` becomes ``film``: the oil thrown off
-        the crank wets the exposed liner, the excess drains; returns the oil added (less
-        the drained) per column [m^2]."""
-        k = min(math.ceil((s - self.s0) / self.ds), self.h.shape[1])
-        added = (film - self.h[:, k:]).sum(axis=1) * self.ds
+        """The film below ``s`` becomes ``film``: the oil thrown off the crank wets the
+        exposed liner, the excess drains; returns the oil added (less the drained) per
+        column [m^2]."""
+        k = self._edge(s)
+        added = (film - self.h[:, k:]) @ np.diff(self.edges[k:])
         self.h[:, k:] = film
         return added
 
+    def merge(self) -> None:
+        """Drop the edges between neighbouring cells of the same film in every column."""
+        h = self.h
+        starts = np.concatenate(([True], np.any(h[:, 1:] != h[:, :-1], axis=0)))
+        if starts.all():
+            return
+        self.h = h[:, starts]
+        self.edges = np.concatenate((self.edges[:-1][starts], self.edges[-1:]))
+
     def total(self, widths: np.ndarray) -> float:
         """All the oil on the strip [m^3]."""
-        return float(widths @ self.h.sum(axis=1)) * self.ds
+        return float(widths @ (self.h @ np.diff(self.edges)))
 
 
 OIL_BOOKS = ("inflow", "backflow", "outflow", "side", "stored", "supply", "ring_in", "ring_out",
@@ -1171,12 +1216,12 @@ class _Model:
         """The liner strips under both lands for piston positions ``y`` [m], wet with
         ``lower_liner_film`` to start."""
         g = self.lands[0].grid.z
-        ds = float(g.nodes[1] - g.nodes[0])
-        s_min = float(np.min(y)) - self.lub.ring_distance - 3.0 * ds
-        s_max = float(np.max(y)) + self.length + 3.0 * ds
+        spread = _BOW * float(g.nodes[1] - g.nodes[0])
+        s_min = float(np.min(y)) - self.lub.ring_distance - 3.0 * spread
+        s_max = float(np.max(y)) + self.length + 3.0 * spread
         nx = self.lands[0].shape[0]
         film = self.lub.lower_liner_film
-        self.liners = tuple(_LinerOil(nx, s_min, s_max, ds, film) for _ in self.lands)
+        self.liners = tuple(_LinerOil(nx, s_min, s_max, spread, film) for _ in self.lands)
         for land in self.lands:
             land.theta_old[:] = np.minimum(1.0, 2.0 * film / land.h0)
 
@@ -1252,12 +1297,12 @@ class _Model:
             liner.empty(a, b)
             # what the inlet could not take, and the film's pressure backflow, is pushed
             # along in front of the leading edge
-            liner.deposit(b, b + ahead * liner.ds, np.maximum(avail - taken, 0.0) + fl[1])
+            liner.deposit(b, b + ahead * liner.spread, np.maximum(avail - taken, 0.0) + fl[1])
             if match:
                 ta, tb = (y_prev + length, y_now + length) if up else (y_prev, y_now)
-            else:  # a reversal inside the step: the film's own trailing edge at y_now
-                tb = y_now + length + 0.5 * liner.ds if up else y_now - 0.5 * liner.ds
-                ta = tb
+            else:  # a reversal inside the step: behind the film's own trailing edge
+                ta = y_now + length if up else y_now
+                tb = ta - ahead * liner.spread
             liner.deposit(ta, tb, fl[2])
             if up:
                 ring_out, ring_in = liner.lay(y_now - d, y_prev - d, ring_film)
@@ -1266,9 +1311,11 @@ class _Model:
                 # chamfer above the skirt top, which gives it back to the skirt's top
                 # edge on the up-stroke (Bai 2012): pushed along below the ring
                 scraped = liner.empty(y_prev - d, y_now - d)
-                liner.deposit(y_now - d, y_now - d + liner.ds, scraped)
+                liner.deposit(y_now - d, y_now - d + liner.spread, scraped)
                 ring_out = ring_in = np.zeros_like(avail)
-            supply = liner.set_below(y_now + length, self.lub.lower_liner_film)
+            # below the bow of the bottom edge (the oil it pushes down or just laid)
+            supply = liner.set_below(y_now + length + liner.spread, self.lub.lower_liner_film)
+            liner.merge()
             after = liner.total(wx)
             books = self.books[k]
             books[:5] += land.step_flows.sum(axis=1)
@@ -1554,7 +1601,9 @@ def solve_skirt(
     brings the skirt near its periodic motion; then
     whole cycles at the case's step until two in a row agree, or (the Reynolds film)
     the first ends as the warm-up did: its last ``_END_WINDOW_DEG`` of eccentricities
-    and deflections within ``cycle_tol * C`` of the warm-up's. Returns the series of
+    and deflections within ``cycle_tol * C`` of the warm-up's; the mass-conserving
+    film also when its power repeats, or else as the mean of its last
+    ``average_cycles`` cycles (:class:`SkirtNumerics`). Returns the series of
     :data:`solver.result.SERIES` (``skirt_*``), the cycle-mean friction power
     ``|F_f dY/dt|`` and the friction work per cycle, the slap energy in ``extras``
     and the cycle count (the compared cycles; the warm-up apart) and residual in
@@ -1615,16 +1664,29 @@ def solve_skirt(
     cycles = 0
     tr: dict[str, np.ndarray] = {}
     powers: list[float] = []  # each cycle's mean friction power
+    kept: list[dict[str, np.ndarray]] = []  # the mass-conserving film's last cycles
+    averaged = 0
     for cycles in range(1, num.max_cycles + 1):
         model.books[:] = 0.0
         tr = march.cycle(crank, loads, dt, cycles)
-        powers.append(float(np.mean(friction_power(tr["ff"], loads[3]))))
+        tr["power"] = friction_power(tr["ff"], loads[3])
+        powers.append(float(np.mean(tr["power"])))
+        if model.mc:
+            kept = [*kept[1 - num.average_cycles :], tr]
         if previous is not None:
             residual = float(np.max(np.abs(tr["e"] - previous))) / clear
             if residual <= num.cycle_tol:
                 break
             if model.mc and len(powers) >= 4 and max(_changes(powers[-4:])) <= num.power_tol:
                 break  # the power repeats, three times running, where the path need not
+            if (
+                model.mc
+                and cycles - _BURN_IN >= num.average_cycles
+                and _standard_error(powers[-num.average_cycles :]) <= num.mean_tol
+            ):
+                averaged = num.average_cycles  # a motion that varies from cycle to cycle
+                tr = _phase_mean(kept)
+                break
         elif tail_end is not None:
             # the first cycle after the warm-up: its end against the warm-up's, the
             # state the cycle started from (docs/model.md §Cycle iteration)
@@ -1640,6 +1702,12 @@ def solve_skirt(
                 f"; its power changed by {_changes(powers[-2:])[0]:.1e}, tolerance "
                 f"{num.power_tol:.1e} three times running"
             )
+        if model.mc and num.max_cycles - _BURN_IN >= num.average_cycles:
+            window = powers[-num.average_cycles :]
+            power += (
+                f"; the mean power of its last {len(window)} cycles has a standard error "
+                f"of {_standard_error(window):.1e}, tolerance {num.mean_tol:.1e}"
+            )
         raise ConvergenceError(
             f"skirt: the cycle did not repeat within {num.max_cycles} cycles (last change "
             f"{residual:.2e} C, tolerance {num.cycle_tol:.1e} C{power})"
@@ -1648,6 +1716,13 @@ def solve_skirt(
     balances = model.balances() if model.mc else {}
     if len(powers) >= 2:  # the cycle's power against the one before
         balances = {**balances, "power_change": _changes(powers[-2:])[0]}
+    if averaged:
+        window = np.array(powers[-averaged:])
+        balances |= {
+            "cycles_averaged": float(averaged),
+            "power_spread": float(np.ptp(window) / np.mean(window)),
+            "power_std_error": _standard_error(list(window)),
+        }
     return _result(state, params, tr, cycles, residual, model.stats, warmup, balances)
 
 
@@ -1659,6 +1734,24 @@ def friction_power(friction: np.ndarray, piston_speed: np.ndarray) -> np.ndarray
 def _changes(powers: list[float]) -> list[float]:
     """The relative change of each cycle's power from the one before."""
     return [abs(b - a) / max(abs(a), 1e-300) for a, b in itertools.pairwise(powers)]
+
+
+_BURN_IN = 2
+"""The mass-conserving film's first compared cycles, which a mean over cycles leaves
+out: they still carry the start's transient (the skirt alone at 0.25 deg: 1-2 % below
+the later cycles)."""
+
+
+def _standard_error(powers: list[float]) -> float:
+    """The standard error of the mean of ``powers``, over that mean [-]."""
+    p = np.asarray(powers, float)
+    return float(np.std(p, ddof=1) / math.sqrt(p.size) / abs(np.mean(p)))
+
+
+def _phase_mean(cycles: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
+    """The traces of ``cycles`` averaged instant by instant (the power with them, so
+    the mean trace's power is the cycles' mean power)."""
+    return {k: np.mean([tr[k] for tr in cycles], axis=0) for k in cycles[0]}
 
 
 _END_WINDOW_DEG = 10.0
@@ -1785,7 +1878,7 @@ def _result(
     L, a, b = g.length, g.pin_height, g.cg_height
     e, v = tr["e"], tr["v"]
     yd = np.asarray(state.kin.Yd, float)
-    power = friction_power(tr["ff"], yd)
+    power = tr["power"] if "power" in tr else friction_power(tr["ff"], yd)
     cycle_time = state.cycle_time
     power_loss = float(np.mean(power))
     # the samples are periodic and uniform: the rectangle rule is the trapezoidal rule

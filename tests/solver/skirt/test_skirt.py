@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import itertools
 import math
 from dataclasses import replace
 from types import SimpleNamespace
@@ -459,6 +460,30 @@ def test_the_mass_conserving_film_is_done_when_its_power_repeats_three_times_run
         solve_skirt(state, PAPER_L4_SKIRT, replace(numerics, max_cycles=3))
 
 
+@pytest.mark.slow
+def test_a_motion_that_varies_from_cycle_to_cycle_is_averaged_over_its_last_cycles():
+    """With the trace's and the power's repeat tests out of reach, the result is the
+    mean of the last ``average_cycles`` cycles phase by phase, the first two left out:
+    its power is the mean trace's, and it says how far those cycles spread; where their
+    mean is not good to ``mean_tol`` the solve fails and says by how much."""
+    state = crank_state(2000, "part", 0.0, 4.0)
+    numerics = replace(
+        MC_NUMERICS, max_cycles=9, cycle_tol=1e-9, power_tol=1e-9, average_cycles=4,
+        mean_tol=0.05,
+    )  # fmt: skip
+    result = solve_skirt(state, MASS_CONSERVING, numerics)
+    conv = result.convergence
+    assert conv["cycles_averaged"] == 4
+    assert conv["cycles"] == 6  # two left out, four averaged: the first chance
+    assert 0.0 < conv["power_std_error"] <= 0.05
+    assert conv["power_spread"] >= conv["power_std_error"]
+    assert result.power_loss == pytest.approx(np.mean(result.series["skirt_power"]), rel=1e-12)
+    with pytest.raises(ConvergenceError, match="standard error"):
+        solve_skirt(state, MASS_CONSERVING, replace(numerics, max_cycles=6, mean_tol=1e-9))
+    with pytest.raises(InputError, match="average_cycles"):
+        replace(numerics, average_cycles=2)
+
+
 def test_the_mass_conserving_film_takes_no_static_fill():
     with pytest.raises(InputError, match="oil_film"):
         with_changes(PAPER_L4_SKIRT, film="mass_conserving", oil_film=4e-6)
@@ -470,8 +495,11 @@ def test_the_mass_conserving_film_takes_no_static_fill():
 def test_the_mass_conserving_skirt_closes_its_oil_books_over_a_cycle():
     """Over the last cycle the clearance's oil balances to 1e-6 of what came in (the
     film's finite volumes, summed over every step and substep), and the liner strip
-    with it: the crank's oil and the oil ring's film in, side leakage out."""
-    result = solve_skirt(crank_state(2000, "part", 0.0, 4.0), MASS_CONSERVING, MC_NUMERICS)
+    with it: the crank's oil and the oil ring's film in, side leakage out. On the
+    coarse grid the path moves by up to 2 C from cycle to cycle: the books are the
+    last of five cycles, whose mean over three takes whatever they spread."""
+    numerics = replace(MC_NUMERICS, max_cycles=5, average_cycles=3, mean_tol=0.9)
+    result = solve_skirt(crank_state(2000, "part", 0.0, 4.0), MASS_CONSERVING, numerics)
     conv = result.convergence
     assert conv["oil_throughput"] > 0.0
     assert conv["oil_balance_gap"] <= 1e-6
@@ -480,6 +508,39 @@ def test_the_mass_conserving_skirt_closes_its_oil_books_over_a_cycle():
     assert np.all(oil >= 0.0)
     assert oil.max() > 0.0
     assert result.power_loss > 0.0
+
+
+def test_an_edge_crossing_the_liner_strip_in_many_steps_takes_all_its_oil():
+    """The strip splits a cell where an edge stops in it, so sweeping ``[0, L]`` in
+    seven uneven steps takes the oil of one sweep, where a strip of uniform cells
+    would leave about ``(1 - 1/n)^n`` of a cell behind at each (a third, at n = 3);
+    and each operation keeps the books (a deposit, a lay, the crank's wetting)."""
+    from solver.skirt.model import _LinerOil
+
+    widths = np.array([1.0, 2.0])
+    film = np.array([3e-6, 5e-6])
+    strip = _LinerOil(2, -1e-3, 10e-3, 0.1e-3, 0.0)
+    strip.set_below(-1e-3, 4e-6)  # every column wet to 4 um ...
+    strip.lay(0.0, 6e-3, film)  # ... and the part a skirt edge will cross as it lays
+    edges = [0.0, 0.3e-3, 0.35e-3, 1.7e-3, 1.71e-3, 4.0e-3, 5.999e-3, 6e-3]
+    taken = sum(strip.empty(a, b) for a, b in itertools.pairwise(edges))
+    np.testing.assert_allclose(taken, film * 6e-3, rtol=1e-12)
+    assert strip.available(0.0, 6e-3) == pytest.approx([0.0, 0.0], abs=1e-24)
+    before = strip.total(widths)
+    strip.deposit(6e-3, 6.1e-3, np.array([1e-9, 2e-9]))  # a bow ahead of the edge
+    assert strip.total(widths) - before == pytest.approx(5e-9, rel=1e-12)
+    removed, laid = strip.lay(-0.5e-3, 0.5e-3, 0.5e-6)  # the oil ring's film
+    assert removed == pytest.approx(4e-6 * 0.5e-3, rel=1e-12)
+    np.testing.assert_allclose(laid, 0.5e-9, rtol=1e-12)
+    total = strip.total(widths)
+    added = strip.set_below(8e-3, 4e-6)
+    assert strip.total(widths) == pytest.approx(total + float(widths @ added), rel=1e-12)
+    # the edges between cells of one film go, and the books with them stay
+    cells = strip.h.shape[1]
+    strip.merge()
+    assert strip.h.shape[1] < cells
+    assert strip.total(widths) == pytest.approx(total + float(widths @ added), rel=1e-12)
+    assert np.all(np.diff(strip.edges) > 0.0)
 
 
 # --------------------------------------------------------------------------- #
