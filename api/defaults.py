@@ -207,7 +207,8 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
         "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (a case at 1 deg "
-        "in 30-50 s), whose path can alternate over part of the cycle, so its cycles also "
+        "in 30-50 s, about 100 s where its cycles are averaged), whose path can "
+        "alternate over part of the cycle, so its cycles also "
         "end when its power repeats to 1e-3 three times running, or else as the mean of "
         "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by up "
         "to 1.2 % (full load) and 2-3.5 % (part load) with each halving of the step "

@@ -235,7 +235,8 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.film"),
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
-        "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg; its path can "
+        "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg, about 100 s "
+        "where its cycles are averaged; its path can "
         "alternate over part of the cycle, so its cycles end when the trace repeats, "
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
         "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "
