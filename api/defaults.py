@@ -210,8 +210,8 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "in 30-50 s, about 100 s where its cycles are averaged), whose path can "
         "alternate over part of the cycle, so its cycles also "
         "end when its power repeats to 1e-3 three times running, or else as the mean of "
-        "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by up "
-        "to 1.2 % (full load) and 2-3.5 % (part load) with each halving of the step "
+        "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by "
+        "0.1-1.4 % with each halving of the step from 1 deg (1-3 % from 2 deg) "
         "(docs/validation.md, The skirt's oil supply: the mass-conserving film)",
     ),
     Default(

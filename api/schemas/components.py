@@ -240,9 +240,9 @@ class SkirtSchema(_Section):
         "alternate over part of the cycle, so its cycles end when the trace repeats, "
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
         "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "
-        "convergence section says so); its power moves by up to 1.2 % at full load and "
-        "2-3.5 % at part load with each halving of the crank step, so it is known to "
-        "about 3 %)",
+        "convergence section says so); its power moves by 0.1-1.4 % with each halving "
+        "of the crank step from 1 deg (1-3 % from 2 deg), and at full load 1 deg is "
+        "about 3 % below the limit)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),

@@ -394,7 +394,13 @@ class SkirtNumerics:
         moves by 3e-5 from 1e-6, at a third fewer sweeps)
     refresh_ratio : a fresh superposition Jacobian is taken when the least film of a
         land has changed by more than this factor since the last one [-]
-    scheme : "bdf2" (second order) or "euler" (backward Euler)
+    scheme : "bdf2" (second order) or "euler" (backward Euler); ``None`` (the default):
+        BDF2 for the Reynolds film, backward Euler for the mass-conserving film, whose
+        storage ``theta h_T`` is backward Euler: under BDF2 its squeeze sees
+        ``(e - e_n)/dt = (e_n - e_{n-1})/(3 dt) + 2 v/3``, a lagged velocity, and at
+        part load its motion varied from cycle to cycle and its power by 2-3.5 % a
+        step halving, where backward Euler repeats and moves by 0.1 %
+        (docs/validation.md, The skirt's oil supply)
     warmup_step_deg : crank step of a first pass over the cycle from rest, before the
         cycles that are compared [deg]; skipped unless at least twice the case's
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
@@ -430,7 +436,7 @@ class SkirtNumerics:
     max_newton: int = 40
     reynolds_rtol: float = 1e-5
     refresh_ratio: float = 1.25
-    scheme: Literal["bdf2", "euler"] = "bdf2"
+    scheme: Literal["bdf2", "euler"] | None = None
     warmup_step_deg: float = 4.0
     warmup_tail_deg: float = 180.0
     power_tol: float = 1e-3
@@ -448,8 +454,8 @@ class SkirtNumerics:
             raise InputError("skirt.average_cycles", self.average_cycles, ">= 3")
         if self.max_cycles < 2 or self.max_newton < 2:
             raise InputError("skirt.max_cycles", self.max_cycles, ">= 2")
-        if self.scheme not in ("bdf2", "euler"):
-            raise InputError("skirt.scheme", self.scheme, "bdf2 | euler")
+        if self.scheme not in ("bdf2", "euler", None):
+            raise InputError("skirt.scheme", self.scheme, "bdf2 | euler | None")
         if not self.refresh_ratio > 1.0:
             raise InputError("skirt.refresh_ratio", self.refresh_ratio, "> 1")
         for name in ("warmup_step_deg", "warmup_tail_deg"):
@@ -1645,7 +1651,7 @@ def solve_skirt(
     if model.mc:
         model.lay_liner(np.asarray(kin.Y, float))
 
-    march = _March(stepper, num.scheme)
+    march = _March(stepper, num.scheme or ("euler" if model.mc else "bdf2"))
     stride = round(num.warmup_step_deg / math.degrees(state.step))
     tail = min(n, round(num.warmup_tail_deg / math.degrees(state.step)))
     warmup = 0
