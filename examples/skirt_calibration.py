@@ -166,9 +166,10 @@ def grid_flooded_rough():
         yield {"clearance": c, "sigma_skirt": s1, "sigma_liner": 0.4e-6}
 
 
-# The mass-conserving film's motion varies from cycle to cycle (its power by 0.3-3 %
-# on these numerics: docs/validation.md, "The skirt's oil supply"): where neither its
-# trace nor its power repeats, a cell is the mean of four cycles after two, good to 1 %.
+# The mass-conserving film's motion can vary from cycle to cycle (under BDF2 its power
+# by 0.3-3 % on these numerics: docs/validation.md, "The skirt's oil supply"): where
+# neither its trace nor its power repeats, a cell is the mean of four cycles after two,
+# good to 1 %.
 MASS_CONSERVING = replace(TREND, max_cycles=8, average_cycles=4, mean_tol=0.01)
 
 

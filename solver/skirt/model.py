@@ -420,8 +420,9 @@ class SkirtNumerics:
         by cycle 11). Three, not two: in a full case at part load the power wanders by
         up to 1 % from cycle to cycle, and once changed by 1.1e-3 and 1.0e-3 in a row
     average_cycles, mean_tol : the mass-conserving film's motion can vary from cycle
-        to cycle for good, its power by 0.3-1 % (the skirt alone at 2000 rpm full
-        load, 0.25 deg). Where neither the trace nor the power repeats, its result is
+        to cycle for good (under BDF2 its power by 0.3-1 % at 2000 rpm; under backward
+        Euler the skirt alone at part load and 1 deg, its cycles within 0.6 %). Where
+        neither the trace nor the power repeats, its result is
         the mean of the last ``average_cycles`` cycles, phase by phase, once the
         standard error of their mean power is at most ``mean_tol`` (relative), the
         first ``_BURN_IN`` cycles left out [-]; the result names the cycles averaged,
@@ -1106,7 +1107,7 @@ class _LinerOil:
     uniform), so a skirt edge that crosses a cell in several steps takes just the oil
     it passes over and leaves none behind. Edges between cells that hold the same film
     in every column (emptied, laid by the ring, wet from below) are dropped after each
-    step (:meth:`merge`), which keeps the cells to a few hundred."""
+    step (:meth:`merge`), which keeps a strip to a few dozen cells (24-77 at 2-0.5 deg)."""
 
     def __init__(self, nx: int, s_min: float, s_max: float, spread: float, film: float):
         self.spread = spread  # the length a bow of oil pushed ahead of an edge takes [m]
@@ -1744,8 +1745,8 @@ def _changes(powers: list[float]) -> list[float]:
 
 _BURN_IN = 2
 """The mass-conserving film's first compared cycles, which a mean over cycles leaves
-out: they still carry the start's transient (the skirt alone at 0.25 deg: 1-2 % below
-the later cycles)."""
+out: they still carry the start's transient (the skirt alone at 0.25 deg, BDF2: 1-2 %
+below the later cycles)."""
 
 
 def _standard_error(powers: list[float]) -> float:
