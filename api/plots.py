@@ -150,7 +150,8 @@ def _x(series: Series) -> np.ndarray:
 
 
 def _y(series: Series, name: str, scale: float = 1.0) -> np.ndarray:
-    return np.asarray(series[name], dtype=float) * scale
+    values: np.ndarray = np.asarray(series[name], dtype=float) * scale
+    return values
 
 
 def _crank_axis(ax: Axes, summary: Summary) -> None:
