@@ -4,8 +4,10 @@ come from JobManager.subscribe and the SweepManager's own listeners)."""
 
 from __future__ import annotations
 
+import asyncio
 import json
 import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -13,6 +15,7 @@ from typing import Any
 import httpx
 import pytest
 
+from api.routes.sweeps import _events
 from tests.conftest import case_body, start_server, stop_server, wait_healthy
 
 pytestmark = pytest.mark.server
@@ -50,8 +53,13 @@ def read_events(
                 kind = line.removeprefix("event: ")
             elif line.startswith("data: "):
                 assert kind == "status", line
-                events.append(json.loads(line.removeprefix("data: ")))
+                events.append({**json.loads(line.removeprefix("data: ")), "_at": time.monotonic()})
     return events, comments, r
+
+
+def _statuses(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The events without their arrival times."""
+    return [{k: v for k, v in e.items() if k != "_at"} for e in events]
 
 
 def _collapsed(events: list[dict[str, Any]]) -> list[str]:
@@ -75,11 +83,35 @@ def test_a_case_is_seen_queued_running_done(server: str, tmp_path: Path) -> None
         assert _collapsed(events) == ["queued", "running", "done"], events
         progress = [e["progress"] for e in events]
         assert progress == sorted(progress)
-        assert events[-1] == {"status": "done", "progress": 1.0}
-        assert ": heartbeat" in comments  # queued behind the blocker, nothing else to say
+        assert _statuses(events)[-1] == {"status": "done", "progress": 1.0}
+        # queued behind the blocker with nothing else to say: a heartbeat where that wait
+        # was longer than two of them (a fast machine can end the blocker sooner; the
+        # heartbeat itself is held in test_a_quiet_stream_sends_heartbeats)
+        waited = events[1]["_at"] - events[0]["_at"]
+        assert ": heartbeat" in comments or waited < 0.6, (waited, comments)
         # a finished case: its one terminal event, and the stream ends
         events, _, _ = read_events(http, path)
-        assert events == [{"status": "done", "progress": 1.0}]
+        assert _statuses(events) == [{"status": "done", "progress": 1.0}]
+
+
+def test_a_quiet_stream_sends_heartbeats() -> None:
+    """Longer than ``heartbeat_s`` without news, the stream says ``: heartbeat``; the
+    stream's generator alone, on a state that stays queued for 0.35 s from its first
+    read, so no machine is too fast for it."""
+
+    async def stream() -> list[Any]:
+        loop = asyncio.get_running_loop()
+        first: list[float] = []
+
+        async def read() -> tuple[str, float]:
+            first.append(loop.time())
+            return ("queued", 0.0) if loop.time() - first[0] < 0.35 else ("done", 1.0)
+
+        return [e async for e in _events(read, lambda _wake: lambda: None, heartbeat_s=0.1)]
+
+    sent = asyncio.run(stream())
+    assert [e.event for e in sent if e.event] == ["status", "status"]  # queued, done
+    assert any(e.comment == "heartbeat" for e in sent)  # at 0.1 s (later on a busy machine)
 
 
 def test_a_sweep_is_seen_in_order(server: str) -> None:
@@ -102,7 +134,7 @@ def test_a_sweep_is_seen_in_order(server: str) -> None:
         progress = [e["progress"] for e in events]
         assert progress == sorted(progress)
         assert len(events) >= 4  # progress between: two cells, then the refinement
-        assert events[-1] == {"status": "done", "progress": 1.0}
+        assert _statuses(events)[-1] == {"status": "done", "progress": 1.0}
         assert http.get(r.headers["location"]).json()["status"] == "done"
 
 

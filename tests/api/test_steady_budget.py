@@ -28,10 +28,11 @@ BEARING = {
 
 
 async def test_the_largest_grid_stops_at_the_solve_time_limit(tmp_path: Path) -> None:
-    # a limit under what the largest grid takes on any machine (0.9 s on a busy 2-core
-    # one, several times a small grid's few milliseconds), so that it is always met
+    # a limit under what the largest grid takes on any machine (0.15 s on a fast 2-core
+    # one, 2026-12-24, where 0.2 s let it finish; 0.9 s on a busy one), several times a
+    # small grid's few milliseconds, so that it is always met
     settings = Settings(database_url=f"sqlite:///{tmp_path / 's.db'}", workers=1,
-                        solve_timeout_s=0.2)  # fmt: skip
+                        solve_timeout_s=0.05)  # fmt: skip
     async with serving(create_app(settings)) as c:
         small = await c.post("/v1/bearings/steady", json=BEARING)
         assert small.status_code == 200, small.text
@@ -41,10 +42,10 @@ async def test_the_largest_grid_stops_at_the_solve_time_limit(tmp_path: Path) ->
         )
         took = time.monotonic() - t0
         assert r.status_code == 504, r.text
-        assert "0.2 s" in r.json()["detail"]
+        assert "0.05 s" in r.json()["detail"]
         assert "720 x 200" in r.json()["detail"]
         assert "coarser grid" in r.json()["detail"]
-        assert took < 20.0  # the limit is 0.2 s; generous for a busy machine (was 26 s+)
+        assert took < 20.0  # the limit is 0.05 s; generous for a busy machine (was 26 s+)
         again = await c.post("/v1/bearings/steady", json=BEARING)  # the worker is free again
         assert again.status_code == 200
 
