@@ -233,6 +233,15 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "oil-ring lower edge to the skirt top: a 2.5 mm oil-ring groove above a 2-3 mm "
         "land of a 75 mm gasoline piston",
     ),
+    Default(
+        "skirt.rings_read_liner",
+        "on",
+        "mass-conserving film with the rings: the skirt and the rings share the liner's oil "
+        "(issue 15); at 2000 rpm full load the ring pack loses 0.8/0.3/0.15 % more at "
+        "2/1/0.5 deg, all in the 30 deg after each TDC, where the oil ring meets the film "
+        "it left on its up-stroke; 2-3 rounds of the rings and the skirt, so a case takes "
+        "about 3 times as long (docs/validation.md, The rings on the skirt's liner oil)",
+    ),
 )
 
 

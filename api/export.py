@@ -222,6 +222,7 @@ SERIES.update(
         "skirt_power": _api("skirt_power_W", 1.0),
         "skirt_oil_thrust": _api("skirt_oil_thrust_mm3", 1e9),
         "skirt_oil_antithrust": _api("skirt_oil_antithrust_mm3", 1e9),
+        "oil_ring_supply": _api("oil_ring_supply_um", 1e6),
         "rings_power": _api("rings_power_W", 1.0),
         "blowby": _api("blowby_g_s", 1e3),
         "land1_pressure": _api("land1_pressure_bar", 1e-5),

@@ -21,7 +21,13 @@ import solver.rings
 import solver.skirt
 from solver.bearings import EngineBearings, bearings_component, default_bearings
 from solver.bearings.journal import JournalBearing, steady_journal
-from solver.components import ComponentResult, ComponentSolver, check_time
+from solver.components import (
+    ComponentResult,
+    ComponentSolver,
+    ConvergenceError,
+    CrankTrainState,
+    check_time,
+)
 from solver.crank_train.dynamics import cylinder_forces, main_bearing_loads
 from solver.crank_train.kinematics import cylinder_volume
 from solver.crank_train.state import crank_train_state
@@ -34,7 +40,7 @@ from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import PAPER_L4_RINGS, rings_component
 from solver.skirt import skirt_component
 
-SOLVER_VERSION = "0.7.5"
+SOLVER_VERSION = "0.7.6"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
@@ -46,7 +52,22 @@ COMPONENT_SOLVERS: dict[str, ComponentSolver] = {
 """The lubricated components this version solves, in the order they are solved: the
 rings first (their friction is in the skirt's axial balance, and the film their
 oil-control ring leaves feeds the skirt's up-strokes), then the skirt, then the
-bearings under the loads both frictions give."""
+bearings under the loads both frictions give. With the mass-conserving skirt the rings
+and the skirt share the liner's oil (:func:`share_liner_oil`)."""
+
+LINER_TOL = 5e-3
+"""The rings and the mass-conserving skirt, solved in turn, agree when the ring pack's
+power read off the skirt's last liner map is within this of the one before [-]."""
+
+LINER_ROUNDS = 6
+"""At most this many ring-pack solves on a skirt's liner map."""
+
+LINER_RELAXATION = 0.5
+"""Each round's film below the oil ring is this part of the new map's, the rest the
+last round's: the coupling feeds back negatively (a thinner oil-ring film passes less
+under the ring on its down-stroke, so more is scraped into the bow it meets), and
+undamped it alternates (2000 rpm full load, 2 deg: the ring pack's power 114.2, 111.6,
+113.1, 111.7 W, slope -0.6 to -0.95 a round)."""
 
 
 def oil_summary(case: Case) -> CaseOil | None:
@@ -78,13 +99,12 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
     for k, name in enumerate(solved):
         check_time("the case, before the {}", name)
         result = COMPONENT_SOLVERS[name](state, case)
-        component_results[name] = result
         if name == "rings":
-            state = replace(
-                state,
-                ring_friction=ring_pack_friction(result),
-                oil_ring_film=oil_ring_film(result),
-            )
+            state = _with_rings(state, result)
+        if name == "skirt" and "rings" in component_results and "oil_ring_supply" in result.series:
+            rings, result, state = share_liner_oil(state, case, component_results["rings"], result)
+            component_results["rings"] = rings
+        component_results[name] = result
         if name in ("rings", "skirt"):
             # the piston's friction joins the axial balance (docs/model.md §Axial balance,
             # paper Eq. 4): side force, rod force and every bearing load after it include it
@@ -159,6 +179,53 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
         component_results=component_results,
         oil=oil_summary(case),
     )
+
+
+def _with_rings(state: CrankTrainState, rings: ComponentResult) -> CrankTrainState:
+    """``state`` with what the rings give the skirt: their friction and film."""
+    return replace(
+        state, ring_friction=ring_pack_friction(rings), oil_ring_film=oil_ring_film(rings)
+    )
+
+
+def share_liner_oil(
+    state: CrankTrainState, case: Case, rings: ComponentResult, skirt: ComponentResult
+) -> tuple[ComponentResult, ComponentResult, CrankTrainState]:
+    """The ring pack and the mass-conserving skirt on the same liner oil, solved in turn.
+
+    The skirt reads the rings' friction (its axial balance) and the film the
+    oil-control ring leaves (its up-strokes); the rings, solved again, read the film the
+    skirt's liner map holds below the oil-control ring on its down-stroke (the skirt's
+    trail, the crank's oil between the lands and the ring's own bow,
+    ``oil_ring_supply``). Each new map (relaxed, :data:`LINER_RELAXATION`) gives the
+    rings again, each new ring pack the skirt again, until the ring pack's power repeats
+    within :data:`LINER_TOL`, in at most :data:`LINER_ROUNDS` ring-pack solves. Returns
+    the rings (their convergence with ``liner_rounds`` and ``liner_residual``), the skirt
+    and the state with both.
+    """
+    residual = math.inf
+    supply: np.ndarray | None = None
+    for rounds in range(1, LINER_ROUNDS + 1):
+        check_time("the rings on the skirt's liner oil, round {}", rounds)
+        new = np.asarray(skirt.series["oil_ring_supply"], float)
+        w = LINER_RELAXATION
+        supply = new if supply is None else w * new + (1.0 - w) * supply
+        again = COMPONENT_SOLVERS["rings"](replace(state, oil_ring_supply=supply), case)
+        residual = abs(again.power_loss - rings.power_loss) / max(rings.power_loss, 1e-300)
+        rings = again
+        state = _with_rings(replace(state, oil_ring_supply=supply), rings)
+        if residual <= LINER_TOL:
+            break
+        if rounds < LINER_ROUNDS:
+            skirt = COMPONENT_SOLVERS["skirt"](state, case)
+    else:
+        raise ConvergenceError(
+            f"the rings and the skirt on the liner's oil: the ring pack's power still "
+            f"changed by {residual:.1e} after {LINER_ROUNDS} solves on the skirt's map "
+            f"(tolerance {LINER_TOL:.0e})"
+        )
+    conv = {**rings.convergence, "liner_rounds": float(rounds), "liner_residual": residual}
+    return replace(rings, convergence=conv), skirt, state
 
 
 def ring_pack_friction(rings: ComponentResult) -> np.ndarray:

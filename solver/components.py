@@ -54,6 +54,9 @@ class CrankTrainState:
         the rings are solved (they are solved before the skirt); ``None`` before
     oil_ring_film : the oil film the oil-control ring leaves on the liner below it [m],
         once the rings are solved
+    oil_ring_supply : the oil film on the liner just below the oil-control ring [m],
+        from the mass-conserving skirt's liner map once the skirt is solved: the rings,
+        solved again, read it on the ring's down-stroke (``solver.case``)
     """
 
     crank_deg: np.ndarray
@@ -66,6 +69,7 @@ class CrankTrainState:
     engine: Engine
     ring_friction: np.ndarray | None = None
     oil_ring_film: np.ndarray | None = None
+    oil_ring_supply: np.ndarray | None = None
 
     @property
     def step(self) -> float:

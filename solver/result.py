@@ -66,6 +66,9 @@ SERIES.update(
         "skirt_power": _spec("W", "|F_f U|"),
         "skirt_oil_thrust": _spec("m3", "oil in the thrust land's clearance (mass-conserving)"),
         "skirt_oil_antithrust": _spec("m3", "oil in the anti-thrust land's clearance"),
+        "oil_ring_supply": _spec(
+            "m", "liner film below the oil ring: met going down, left going up (mass-conserving)"
+        ),
         "rings_power": _spec("W", "ring-pack friction power"),
         "blowby": _spec("kg/s", "blow-by mass flow to the crankcase"),
         "land1_pressure": _spec("Pa", "between rings 1 and 2"),

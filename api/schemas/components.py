@@ -265,6 +265,13 @@ class SkirtSchema(_Section):
         description="Mass-conserving film: from the oil-control ring's lower edge to the skirt "
         "top [mm]",
     )
+    rings_read_liner: Annotated[bool, SI("lubricant.rings_read_liner")] = Field(
+        _default_of(_SKIRT, "lubricant.rings_read_liner"),
+        description="Mass-conserving film, with the rings in the case: the oil-control ring "
+        "reads the oil this film leaves on the liner below it on its down-stroke, the rings "
+        "and the skirt solved in turn until the ring pack's power repeats to 0.5 % (2-3 "
+        "rounds, each a skirt solve); false: the ring pack's own oil_film_um there",
+    )
 
     @model_validator(mode="after")
     def _profile(self) -> Self:

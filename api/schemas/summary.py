@@ -192,6 +192,12 @@ class RingsConvergence(_Section):
     balance_iterations: float | None = _opt("Iterations of a ring's force balance, most [-]")
     blowby_cycles: float | None = _opt("Cycles of the labyrinth to periodicity [-]")
     blowby_residual: float | None = _opt("Periodicity residual of the labyrinth [-]")
+    liner_rounds: float | None = _opt(
+        "Ring-pack solves on the mass-conserving skirt's liner oil, when the skirt is too [-]"
+    )
+    liner_residual: float | None = _opt(
+        "Change of the ring pack's power in the last of those solves [-]"
+    )
 
 
 class BearingsConvergence(_Section):

@@ -324,6 +324,9 @@ def ring_march(
     from ``eta[k]`` to ``einf[k]`` (critical rate ``rc[k]``, exponent ``m``) at each
     face's ``|u|/h`` (:class:`solver.lubrication.oil.FilmViscosity`).
 
+    The liner's oil ahead of the ring per step: ``h_oil[k]`` [m], ``<= 0`` flooded
+    (:func:`ring_land_solve`).
+
     ``hist`` holds ``ln h_m`` at the two steps before the first. ``out`` rows:
     ``h_m, dh_m/dt, hydro, contact, shear friction, boundary friction, spare``
     (forces per unit circumference, frictions on the liner along ``+z``).
@@ -349,10 +352,10 @@ def ring_march(
         h1 = math.exp(x1)
         h2 = math.exp(x2)
         x = x1 if steady else min(max(2.0 * x1 - x2, x_lo), x_hi)
-        ek, ik, rk = eta[k], einf[k], rc[k]
+        ek, ik, rk, hk = eta[k], einf[k], rc[k], h_oil[k]
         r, hdot, hydro, contact, st = ring_balance(
             x, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0, inv,
-            sigma, ek, ik, rk, m, thin, h_oil, model, act, theta, p, a, c,
+            sigma, ek, ik, rk, m, thin, hk, model, act, theta, p, a, c,
         )  # fmt: skip
         if st != 0:
             return 10 + st, k, 0.0, most
@@ -393,7 +396,7 @@ def ring_march(
                     xn = x_hi
             rn, hdot, hydro, contact, st = ring_balance(
                 xn, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0,
-                inv, sigma, ek, ik, rk, m, thin, h_oil, model, act, theta, p, a, c,
+                inv, sigma, ek, ik, rk, m, thin, hk, model, act, theta, p, a, c,
             )  # fmt: skip
             if st != 0:
                 return 10 + st, k, abs(r), it

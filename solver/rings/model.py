@@ -670,6 +670,7 @@ def ring_film(
     periodic: bool = True,
     h_start: float | None = None,
     viscosity: lube.FilmViscosity | None = None,
+    supply: np.ndarray | None = None,
 ) -> RingFilm:
     """One ring's film over a time series of piston speed and gas pressures.
 
@@ -686,6 +687,9 @@ def ring_film(
     h_start : minimum film before the first step [m] (not periodic only)
     viscosity : the oil at each step (:func:`ring_viscosity`); default the pack's
         fixed viscosity
+    supply : the oil film on the liner ahead of the ring at each step [m] (the
+        :class:`RingPack` ``oil_film`` rule); NaN at a step, or no ``supply``: the
+        pack's ``oil_film`` (flooded where that is None)
 
     Raises :class:`~solver.components.ConvergenceError` where the radial balance or
     the cycle does not converge.
@@ -714,7 +718,13 @@ def ring_film(
     radius = 0.5 * bore
     load = ring.tension / radius  # b p_TE, per unit circumference
     model = 0 if numerics.cavitation == "reynolds" else 1
-    h_oil = -1.0 if pack.oil_film is None else float(pack.oil_film)
+    h_oil = np.full(n, -1.0 if pack.oil_film is None else float(pack.oil_film))
+    if supply is not None:
+        supply = np.asarray(supply, float)
+        given = np.isfinite(supply) if supply.shape == (n,) else np.zeros(n, bool)
+        if supply.shape != (n,) or np.any(supply[given] <= 0.0):
+            raise InputError("supply", supply.shape, f"({n},) films > 0 [m], NaN: the pack's")
+        h_oil[given] = supply[given]
     bounds = (math.log(numerics.min_film), math.log(numerics.max_film))
     u = -speed  # the liner's speed in the ring's frame, along +z
     if viscosity is None:
@@ -729,7 +739,7 @@ def ring_film(
         status, step, res, it = kernels.ring_march(
             u[sl], pa[:, sl], pb[:, sl], p_back[sl], dt, load, dn, df, wn, dz, tab, lnh0,
             inv, pack.sigma, vis.eta0[sl], vis.eta_inf[sl], vis.rate_c[sl], vis.exponent,
-            vis.thinning, pack.boundary_friction, h_oil, model, hist, steady,
+            vis.thinning, pack.boundary_friction, h_oil[sl], model, hist, steady,
             numerics.balance_tol, numerics.film_tol, numerics.max_balance_iter, bounds[0],
             bounds[1], out,
         )  # fmt: skip
@@ -854,9 +864,15 @@ def solve_ring_pack(
     params: RingPack = PAPER_L4_RINGS,
     numerics: RingNumerics = DEFAULT_NUMERICS,
     viscosity: lube.FilmViscosity | None = None,
+    oil_ring_supply: np.ndarray | None = None,
 ) -> RingPackSolution:
     """Gas pressures and blow-by (labyrinth), then every ring's film over the cycle
-    (the oil: ``viscosity``, default the pack's fixed one)."""
+    (the oil: ``viscosity``, default the pack's fixed one).
+
+    ``oil_ring_supply``: the liner's oil film just below the oil-control ring (the last
+    ring) at each step [m], the skirt's liner map (:mod:`solver.skirt`); the ring reads
+    it on its down-stroke, where that side leads (``dY/dt > 0``), and the pack's
+    ``oil_film`` on its up-stroke."""
     params.validate()
     numerics.validate()
     dt = state.step / state.kin.omega
@@ -876,9 +892,13 @@ def solve_ring_pack(
         max_cycles=numerics.max_blowby_cycles,
     )
     chain = np.vstack([p_cyl, lab.pressures, np.full(p_cyl.size, p_cc)])
+    speed = np.asarray(state.kin.Yd, float)
+    supplies: list[np.ndarray | None] = [None] * len(params.rings)
+    if oil_ring_supply is not None:
+        supplies[-1] = np.where(speed > 0.0, np.asarray(oil_ring_supply, float), np.nan)
     films = tuple(
-        ring_film(ring, params, state.geom.bore, state.kin.Yd, chain[i], chain[i + 1], dt,
-                  numerics, viscosity=viscosity)
+        ring_film(ring, params, state.geom.bore, speed, chain[i], chain[i + 1], dt,
+                  numerics, viscosity=viscosity, supply=supplies[i])
         for i, ring in enumerate(params.rings)
     )  # fmt: skip
     power = np.sum([f.power for f in films], axis=0)
@@ -891,6 +911,7 @@ def solve_rings(
     numerics: RingNumerics = DEFAULT_NUMERICS,
     viscosity: lube.FilmViscosity | None = None,
     temperatures: np.ndarray | None = None,
+    oil_ring_supply: np.ndarray | None = None,
 ) -> ComponentResult:
     """The ring pack as a component (:mod:`solver.components`).
 
@@ -903,9 +924,10 @@ def solve_rings(
     cycle-mean blow-by of **one cylinder** as a volume flow at 1 bar and 20 °C [m^3/s]
     (times the cylinder count for the engine), and ``oil``, the viscosity the films used
     (:func:`_oil_summary`);
-    ``temperatures`` the liner's under the rings [K] when the oil gave ``viscosity``.
+    ``temperatures`` the liner's under the rings [K] when the oil gave ``viscosity``;
+    ``oil_ring_supply`` as :func:`solve_ring_pack`'s.
     """
-    sol = solve_ring_pack(state, params, numerics, viscosity)
+    sol = solve_ring_pack(state, params, numerics, viscosity, oil_ring_supply)
     series: dict[str, np.ndarray] = {}
     for i, film in enumerate(sol.films, start=1):
         series[f"ring{i}_min_film"] = film.min_film
@@ -973,8 +995,9 @@ def rings_component(state: CrankTrainState, case) -> ComponentResult:
     temperatures (:func:`ring_viscosity`)."""
     pack = case.engine.rings or PAPER_L4_RINGS
     numerics = case.options.ring_numerics or DEFAULT_NUMERICS
+    supply = state.oil_ring_supply
     if pack.viscosity is not None:
-        return solve_rings(state, pack, numerics)
+        return solve_rings(state, pack, numerics, oil_ring_supply=supply)
     oil = case.engine.oil
     if oil is None:
         raise InputError(
@@ -983,7 +1006,9 @@ def rings_component(state: CrankTrainState, case) -> ComponentResult:
     temps = case.operating_point.temperatures or lube.DEFAULT_TEMPERATURES
     t_liner = ring_temperatures(state, temps)
     vis = ring_viscosity(state, oil, temps, case.options.oil_effects)
-    return solve_rings(state, pack, numerics, viscosity=vis, temperatures=t_liner)
+    return solve_rings(
+        state, pack, numerics, viscosity=vis, temperatures=t_liner, oil_ring_supply=supply
+    )
 
 
 def warm() -> None:

@@ -309,6 +309,11 @@ class Lubricant:
         ``h_T/2`` at its exit)
     ring_distance : mass-conserving film: from the oil-control ring's lower edge down
         to the skirt top [m]
+    rings_read_liner : mass-conserving film, with the rings in the case: the
+        oil-control ring reads the oil this film's liner map holds below it on its
+        down-stroke, the rings and the skirt solved in turn
+        (:func:`solver.case.share_liner_oil`); ``False``: the ring pack's own
+        ``oil_film`` there
     """
 
     viscosity: float
@@ -317,6 +322,7 @@ class Lubricant:
     lower_liner_film: float = 5e-6
     ring_film: float = 0.5e-6
     ring_distance: float = 3e-3
+    rings_read_liner: bool = True
 
     def __post_init__(self) -> None:
         _positive("lubricant.viscosity", self.viscosity, 10.0)
@@ -1216,6 +1222,13 @@ class _Model:
         self.length = params.geometry.length
         self.dt = 0.0
         self.liners: tuple[_LinerOil, ...] = ()
+        # the liner between the lands, which no land wipes: the oil ring lays and
+        # scrapes it and the crank wets it, as under the lands
+        self.off_land: _LinerOil | None = None
+        circumference = 2.0 * math.pi * params.geometry.radius
+        self.off_width = max(circumference - sum(float(x.wx.sum()) for x in self.lands), 0.0)
+        self.circumference = circumference
+        self.below_ring = 0.0  # the film just below the oil ring at the last step [m]
         self.books = np.zeros((2, len(OIL_BOOKS)))
         self._sweep: list[tuple[float, float, np.ndarray, bool]] = []
 
@@ -1229,6 +1242,7 @@ class _Model:
         nx = self.lands[0].shape[0]
         film = self.lub.lower_liner_film
         self.liners = tuple(_LinerOil(nx, s_min, s_max, spread, film) for _ in self.lands)
+        self.off_land = _LinerOil(1, s_min, s_max, spread, film)
         for land in self.lands:
             land.theta_old[:] = np.minimum(1.0, 2.0 * film / land.h0)
 
@@ -1285,16 +1299,36 @@ class _Model:
             end = abs(float(speeds[-1]))
             land.h_in = land.h_in_step * (end / mean if mean > 0.0 else 0.0)
 
+    def _oil_ring(
+        self, liner: _LinerOil, y_prev: float, y_now: float, ring_film: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The oil-control ring over the step on one strip: on its up-stroke it lays its
+        film; on its down-stroke it meets the film below it, passes its own film on
+        under it (at most what it met) and scrapes the rest into the chamfer above the
+        skirt top, which gives it back to the skirt's top edge on the up-stroke (Bai
+        2012): pushed along below the ring. Returns the oil the ring took off the strip,
+        the oil it laid and the oil it met per column [m^2]."""
+        d = self.lub.ring_distance
+        if y_now < y_prev:
+            out, laid = liner.lay(y_now - d, y_prev - d, ring_film)
+            return out, laid, np.zeros_like(out)
+        met = liner.empty(y_prev - d, y_now - d)
+        passed = np.minimum(met, ring_film * (y_now - y_prev))
+        liner.deposit(y_now - d, y_now - d + liner.spread, met - passed)
+        return passed, np.zeros_like(met), met
+
     def end_step(self, y_prev: float, y_now: float, ring_film: float) -> None:
         """After the step: the liner under each land takes what the leading edge left
         (pushed ahead of it), what the trailing edge laid down, the oil-control ring's
-        film on its up-stroke (scraped on its down-stroke) and the crank's oil below
-        the skirt; the books add up."""
+        film on its up-stroke (what it met, less what passed under it, scraped on its
+        down-stroke) and the crank's oil below the skirt; the books add up; the film
+        just below the ring, round the bore, is :attr:`below_ring`."""
         if not self.mc:
             return
         up = y_now < y_prev
-        length, d = self.length, self.lub.ring_distance
+        length = self.length
         ahead = -1.0 if up else 1.0
+        met_total = 0.0
         for k, (land, liner) in enumerate(zip(self.lands, self.liners, strict=True)):
             a, b, avail, match = self._sweep[k]
             wx = land.wx
@@ -1311,15 +1345,8 @@ class _Model:
                 ta = y_now + length if up else y_now
                 tb = ta - ahead * liner.spread
             liner.deposit(ta, tb, fl[2])
-            if up:
-                ring_out, ring_in = liner.lay(y_now - d, y_prev - d, ring_film)
-            else:
-                # on its down-stroke the oil ring scrapes the skirt's film into the
-                # chamfer above the skirt top, which gives it back to the skirt's top
-                # edge on the up-stroke (Bai 2012): pushed along below the ring
-                scraped = liner.empty(y_prev - d, y_now - d)
-                liner.deposit(y_now - d, y_now - d + liner.spread, scraped)
-                ring_out = ring_in = np.zeros_like(avail)
+            ring_out, ring_in, met = self._oil_ring(liner, y_prev, y_now, ring_film)
+            met_total += float(wx @ met)
             # below the bow of the bottom edge (the oil it pushes down or just laid)
             supply = liner.set_below(y_now + length + liner.spread, self.lub.lower_liner_film)
             liner.merge()
@@ -1330,6 +1357,14 @@ class _Model:
             books[6] += float(wx @ ring_in)
             books[7] += float(wx @ ring_out)
             books[8] += after - before
+        assert self.off_land is not None
+        off = self.off_land
+        met_total += self.off_width * float(self._oil_ring(off, y_prev, y_now, ring_film)[2][0])
+        off.set_below(y_now + length + off.spread, self.lub.lower_liner_film)
+        off.merge()
+        travel = y_now - y_prev
+        # per unit of the ring's travel on its down-stroke; what it leaves on its up-stroke
+        self.below_ring = met_total / (self.circumference * travel) if travel > 0.0 else ring_film
 
     def balances(self) -> dict[str, float]:
         """The oil balances of the books since they were cleared: the gap's
@@ -1803,7 +1838,7 @@ class _March:
         stats = model.stats
         n = crank.size
         tr = {k: np.zeros((n, 2)) for k in ("e", "v", "oil", "deflection")}
-        tr |= {k: np.zeros(n) for k in ("hmin_t", "hmin_a", "fh", "fc", "ff")}
+        tr |= {k: np.zeros(n) for k in ("hmin_t", "hmin_a", "fh", "fc", "ff", "below_ring")}
         e, v, e_prev, v_prev, v_prev2 = self.e, self.v, self.e_prev, self.v_prev, self.v_prev2
         for k in range(n):
             where = (float(crank[k]), cycle)
@@ -1829,6 +1864,7 @@ class _March:
             self.y = y_now
             if model.mc:
                 tr["oil"][k] = [land.stored for land in model.lands]
+                tr["below_ring"][k] = model.below_ring
             if model.compliant:
                 tr["deflection"][k] = [land.deflection_old for land in model.lands]
             stats.iterations.append(stepper.last_iters)
@@ -1905,6 +1941,8 @@ def _result(
     if "oil_throughput" in balances:  # the mass-conserving film's
         series["skirt_oil_thrust"] = tr["oil"][:, 0].copy()
         series["skirt_oil_antithrust"] = tr["oil"][:, 1].copy()
+        if params.lubricant.rings_read_liner:
+            series["oil_ring_supply"] = tr["below_ring"].copy()
     # lateral kinetic energy; each side change (the pin crossing the bore axis) ends
     # in an impact that dissipates the most the motion carried on the way over
     xp = e[:, 0] * (1 - a / L) + e[:, 1] * a / L

@@ -193,3 +193,34 @@ def test_the_piston_friction_of_rings_and_skirt_is_in_the_side_force():
         expected = bare.series["side_force"] + friction * tan_beta
         np.testing.assert_allclose(result.series["side_force"], expected, rtol=1e-12, atol=1e-9)
         assert np.max(np.abs(friction)) > 1.0  # the rings' friction is newtons, not zero
+
+
+@pytest.mark.slow
+def test_the_rings_and_the_mass_conserving_skirt_share_the_liners_oil():
+    """With the mass-conserving skirt the rings are solved again on the film its liner
+    map holds below the oil-control ring, and the skirt again on their friction, until
+    the ring pack's power repeats: the rounds and the last change are in the rings'
+    convergence, the state the skirt saw is the rings' last, and starving the ring's
+    down-stroke costs friction. Without the coupling the rings are as solved alone."""
+    from solver.case import LINER_ROUNDS, LINER_TOL
+    from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, with_changes
+
+    skirt = with_changes(PAPER_L4_SKIRT, film="mass_conserving")
+    numerics = SkirtNumerics(8, 12, max_cycles=5, average_cycles=3, mean_tol=0.9,
+                             warmup_step_deg=0.0)  # fmt: skip
+    # 3 deg: at 4 deg on this grid the coupled skirt's Newton fails near a TDC
+    options = Options(crank_step_deg=3.0, components=("rings", "skirt"), skirt_numerics=numerics)
+    op = OperatingPoint(speed=2000 * math.pi / 30.0, pressure=load_preset("full", 2000))
+    case = Case(replace(PAPER_L4, skirt=skirt), op, 0.0, options)
+    coupled = run_case(case)
+    rings = coupled.component_results["rings"]
+    assert 2 <= rings.convergence["liner_rounds"] <= LINER_ROUNDS
+    assert rings.convergence["liner_residual"] <= LINER_TOL
+    alone = run_case(replace(case, options=replace(options, components=("rings",))))
+    assert rings.power_loss > alone.component_results["rings"].power_loss
+    down = coupled.series["piston_velocity"] > 0.0
+    assert coupled.series["oil_ring_supply"][down].min() < 0.5e-6  # it meets its own film
+    off = replace(case, engine=replace(PAPER_L4, skirt=with_changes(skirt, rings_read_liner=False)))
+    apart = run_case(off).component_results["rings"]
+    assert "liner_rounds" not in apart.convergence
+    assert apart.power_loss == pytest.approx(alone.component_results["rings"].power_loss, rel=1e-12)

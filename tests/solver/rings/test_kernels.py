@@ -146,8 +146,8 @@ def test_the_march_kernel_follows_its_reference_on_the_reference_films():
     status, *_ = k.ring_march(
         u_arr, pa_s[None], pb_s[None], back, dt, load, dn, df, wn, dz, tab, lnh0, inv,
         PACK.sigma, np.full(n, PACK.viscosity), np.full(n, PACK.viscosity), np.ones(n), 1.0,
-        False, PACK.boundary_friction, -1.0, 0, hist, False, nm.balance_tol, nm.film_tol,
-        nm.max_balance_iter, x_lo, x_hi, out,
+        False, PACK.boundary_friction, np.full(n, -1.0), 0, hist, False, nm.balance_tol,
+        nm.film_tol, nm.max_balance_iter, x_lo, x_hi, out,
     )  # fmt: skip
     assert status == 0
     assert out[0] == pytest.approx(ref[0], rel=1e-4)  # film

@@ -317,6 +317,46 @@ def test_a_starved_inlet_adds_contact_at_the_reversals(state, base):
     assert ample.power == pytest.approx(base.power, rel=1e-12)
 
 
+def test_a_supply_per_step_is_the_packs_film_where_it_is_the_same(state, base):
+    """A supply of the pack's own film at every step is that film; NaN steps take the
+    pack's (flooded here)."""
+    thin = replace(PAPER_L4_RINGS, oil_film=0.5e-6)
+    n = state.crank_deg.size
+    speed = np.asarray(state.kin.Yd, float)
+    ring = thin.rings[-1]
+    args = (
+        state.geom.bore,
+        speed,
+        base.p_above[-1],
+        base.p_below[-1],
+        state.step / state.kin.omega,
+    )
+    pack_film = ring_film(ring, thin, *args)
+    per_step = ring_film(ring, PAPER_L4_RINGS, *args, supply=np.full(n, 0.5e-6))
+    np.testing.assert_allclose(per_step.friction, pack_film.friction, rtol=1e-12)
+    unset = ring_film(ring, PAPER_L4_RINGS, *args, supply=np.full(n, np.nan))
+    np.testing.assert_allclose(unset.friction, base.films[-1].friction, rtol=1e-12)
+    with pytest.raises(InputError, match="supply"):
+        ring_film(ring, PAPER_L4_RINGS, *args, supply=np.zeros(n))
+
+
+def test_the_oil_ring_reads_the_liner_below_it_on_its_down_stroke_only(state, base):
+    """The film below the oil-control ring (the skirt's liner map) starves it where
+    that side leads: its down-stroke, where it loses more and touches more; the
+    compression rings, which do not read it, are as they were, and a starving film
+    given on the up-strokes only changes nothing."""
+    n = state.crank_deg.size
+    down = np.asarray(state.kin.Yd, float) > 0.0
+    starved = solve_ring_pack(state, oil_ring_supply=np.full(n, 0.2e-6))
+    for a, b in zip(starved.films[:-1], base.films[:-1], strict=True):
+        np.testing.assert_array_equal(a.friction, b.friction)
+    oil_ring, flooded = starved.films[-1], base.films[-1]
+    assert oil_ring.power[down].mean() > flooded.power[down].mean()
+    assert oil_ring.contact_force[down].mean() > flooded.contact_force[down].mean()
+    up_only = solve_ring_pack(state, oil_ring_supply=np.where(down, np.nan, 0.2e-6))
+    np.testing.assert_array_equal(up_only.power, base.power)
+
+
 # --------------------------------------------------------------------------- #
 # The component contract
 # --------------------------------------------------------------------------- #

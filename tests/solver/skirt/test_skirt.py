@@ -510,6 +510,30 @@ def test_the_mass_conserving_skirt_closes_its_oil_books_over_a_cycle():
     assert result.power_loss > 0.0
 
 
+@pytest.mark.slow
+def test_the_oil_ring_meets_the_film_it_left_until_it_reaches_the_skirts_trail():
+    """The film below the oil-control ring, round the bore: on its up-stroke the film
+    it leaves (2 um here); turning at TDC, the film it left on its way up, until it has
+    come down the distance to the skirt top (less the bow the skirt's top edge pushed
+    there); beyond, the skirt's trail, the crank's oil and the bow of what it scrapes,
+    more than its own film."""
+    state = crank_state(2000, "part", 0.0, 4.0)
+    numerics = replace(MC_NUMERICS, max_cycles=5, average_cycles=3, mean_tol=0.9)
+    result = solve_skirt(state, MASS_CONSERVING, numerics)
+    below = result.series["oil_ring_supply"]
+    y, speed = np.asarray(state.kin.Y), np.asarray(state.kin.Yd)
+    lub = MASS_CONSERVING.lubricant
+    np.testing.assert_allclose(below[speed < 0.0], lub.ring_film, rtol=1e-9)
+    spread = 0.125 * MASS_CONSERVING.geometry.length / (numerics.n_axial - 1)
+    own = (speed > 0.0) & (y < lub.ring_distance - 2.0 * spread)
+    assert own.sum() >= 4  # a few steps after each TDC
+    np.testing.assert_allclose(below[own], lub.ring_film, rtol=1e-9)
+    beyond = (speed > 0.0) & (y > lub.ring_distance + MASS_CONSERVING.geometry.length)
+    assert np.all(below[beyond] > lub.ring_film)
+    off = with_changes(MASS_CONSERVING, rings_read_liner=False)
+    assert "oil_ring_supply" not in solve_skirt(state, off, numerics).series
+
+
 def test_an_edge_crossing_the_liner_strip_in_many_steps_takes_all_its_oil():
     """The strip splits a cell where an edge stops in it, so sweeping ``[0, L]`` in
     seven uneven steps takes the oil of one sweep, where a strip of uniform cells
