@@ -206,13 +206,14 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "skirt.film",
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
-        "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (a case at 1 deg "
-        "in 30-50 s, about 100 s where its cycles are averaged), whose path can "
-        "alternate over part of the cycle, so its cycles also "
+        "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (the skirt alone "
+        "in 20-35 s at 1 deg, a case with the rings 3-4 times that, as they share its "
+        "liner oil), whose path can alternate over part of the cycle, so its cycles also "
         "end when its power repeats to 1e-3 three times running, or else as the mean of "
         "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by "
-        "0.1-1.4 % with each halving of the step from 1 deg (1-3 % from 2 deg) "
-        "(docs/validation.md, The skirt's oil supply: the mass-conserving film)",
+        "0.1-1.7 % with each halving of the step from 2 deg (full load at 1 deg about 2 % "
+        "below 0.25 deg) (docs/validation.md, The skirt's oil supply: the mass-conserving "
+        "film)",
     ),
     Default(
         "skirt.lower_liner_film",
@@ -239,8 +240,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "mass-conserving film with the rings: the skirt and the rings share the liner's oil "
         "(issue 15); at 2000 rpm full load the ring pack loses 0.8/0.3/0.15 % more at "
         "2/1/0.5 deg, all in the 30 deg after each TDC, where the oil ring meets the film "
-        "it left on its up-stroke; 2-3 rounds of the rings and the skirt, so a case takes "
-        "about 3 times as long (docs/validation.md, The rings on the skirt's liner oil)",
+        "it left on its up-stroke; three rounds of the rings and the skirt, so a case takes "
+        "3-4 times as long (21 s against 75 s at 1 deg) (docs/validation.md, The rings on "
+        "the skirt's liner oil)",
     ),
 )
 

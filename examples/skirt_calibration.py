@@ -8,7 +8,10 @@ input set goes to the output file, so a long run can be read as it goes.
 
     .venv/bin/python examples/skirt_calibration.py OUT.jsonl \
         [--quick | --running | --rough | --crown | --flooded-rough | --mass-conserving
-        | --compliant] [--shard=I/N]
+        | --compliant] [--shard=I/N] [--defaults]
+
+``--defaults`` solves at the service's own step and grid (1 deg, 24 x 40 nodes, the
+mass-conserving film's own cycle tests) instead of the study's 2 deg and 30 x 20.
 """
 
 from __future__ import annotations
@@ -214,6 +217,10 @@ def main(argv: list[str]) -> int:
         sets = grid_compliant()
     else:
         sets = grid(quick)
+    global STEP_DEG
+    defaults = "--defaults" in argv
+    if defaults:
+        STEP_DEG = 1.0
     # --shard=i/n: every n-th input set from the i-th, to run a grid in n processes
     shard = next((a.split("=", 1)[1] for a in argv if a.startswith("--shard=")), "0/1")
     first, every = (int(x) for x in shard.split("/"))
@@ -222,6 +229,8 @@ def main(argv: list[str]) -> int:
         for changes in sets:
             t0 = time.perf_counter()
             numerics = MASS_CONSERVING if changes.get("film") == "mass_conserving" else TREND
+            if defaults:
+                numerics = SkirtNumerics()
             res = evaluate(changes, numerics)
             res["seconds"] = time.perf_counter() - t0
             f.write(json.dumps(res) + "\n")

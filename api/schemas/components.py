@@ -235,14 +235,14 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.film"),
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
-        "fed by the oil on the liner; 10-70x slower, 30-50 s a case at 1 deg, about 100 s "
-        "where its cycles are averaged; its path can "
+        "fed by the oil on the liner; 10-70x slower, the skirt alone 20-35 s at 1 deg and "
+        "a case with the rings 3-4 times that (rings_read_liner); its path can "
         "alternate over part of the cycle, so its cycles end when the trace repeats, "
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
         "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "
-        "convergence section says so); its power moves by 0.1-1.4 % with each halving "
-        "of the crank step from 1 deg (1-3 % from 2 deg), and at full load 1 deg is "
-        "about 3 % below the limit)",
+        "convergence section says so); its power moves by 0.1-1.7 % with each halving "
+        "of the crank step from 2 deg, and at full load 1 deg is about 2 % below "
+        "0.25 deg)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),
@@ -269,8 +269,9 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.rings_read_liner"),
         description="Mass-conserving film, with the rings in the case: the oil-control ring "
         "reads the oil this film leaves on the liner below it on its down-stroke, the rings "
-        "and the skirt solved in turn until the ring pack's power repeats to 0.5 % (2-3 "
-        "rounds, each a skirt solve); false: the ring pack's own oil_film_um there",
+        "and the skirt solved in turn until the ring pack's power repeats to 0.5 % (three "
+        "rounds, each a skirt solve: a case takes 3-4 times as long); false: the ring "
+        "pack's own oil_film_um there",
     )
 
     @model_validator(mode="after")

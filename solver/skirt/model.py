@@ -1320,9 +1320,10 @@ class _Model:
     def end_step(self, y_prev: float, y_now: float, ring_film: float) -> None:
         """After the step: the liner under each land takes what the leading edge left
         (pushed ahead of it), what the trailing edge laid down, the oil-control ring's
-        film on its up-stroke (what it met, less what passed under it, scraped on its
-        down-stroke) and the crank's oil below the skirt; the books add up; the film
-        just below the ring, round the bore, is :attr:`below_ring`."""
+        film on its up-stroke (on its down-stroke the ring passes its own film on under
+        it and pushes the rest along, :meth:`_oil_ring`) and the crank's oil below the
+        skirt; the books add up; the film just below the ring, round the bore, is
+        :attr:`below_ring`."""
         if not self.mc:
             return
         up = y_now < y_prev
