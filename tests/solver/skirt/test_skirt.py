@@ -510,6 +510,37 @@ def test_the_mass_conserving_skirt_closes_its_oil_books_over_a_cycle():
     assert result.power_loss > 0.0
 
 
+def test_the_film_below_the_oil_ring_is_the_mean_round_the_bore_and_it_passes_its_own():
+    """On a down-stroke step the oil ring meets what each strip holds in its path: the
+    lands' arcs ``R alpha`` each and the liner between them, ``2 pi R - 2 R alpha``. The
+    film below it is their width-weighted mean over the circumference, per unit of its
+    travel; under each land it passes its own film on under it, out of the strip's
+    books. On an up-stroke step the film below it is the one it lays."""
+    from solver.skirt.model import OIL_BOOKS, _Model
+
+    g = MASS_CONSERVING.geometry
+    model = _Model(MASS_CONSERVING, SkirtNumerics(8, 12), 0.0)
+    model.lay_liner(np.array([0.0, 0.08]))
+    d = MASS_CONSERVING.lubricant.ring_distance
+    for liner in model.liners:
+        liner.lay(-d, 0.0, 1e-6)
+    model.off_land.lay(-d, 0.0, 4e-6)
+    arc = g.radius * math.radians(g.arc_deg)
+    off = 2.0 * math.pi * g.radius - 2.0 * arc
+    assert model.off_width == pytest.approx(off, rel=1e-12)
+    travel, own = 1e-3, 0.25e-6
+    model.begin_step(0.0, travel, 1.0, 1e-3)
+    model.end_step(0.0, travel, own)
+    expected = (2.0 * arc * 1e-6 + off * 4e-6) / (2.0 * math.pi * g.radius)
+    assert model.below_ring == pytest.approx(expected, rel=1e-12)
+    for k, land in enumerate(model.lands):
+        passed = float(land.wx.sum()) * own * travel
+        assert model.books[k, OIL_BOOKS.index("ring_out")] == pytest.approx(passed, rel=1e-12)
+    model.begin_step(travel, 0.0, -1.0, 1e-3)
+    model.end_step(travel, 0.0, own)
+    assert model.below_ring == own
+
+
 @pytest.mark.slow
 def test_the_oil_ring_meets_the_film_it_left_until_it_reaches_the_skirts_trail():
     """The film below the oil-control ring, round the bore: on its up-stroke the film
