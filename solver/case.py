@@ -210,10 +210,11 @@ def share_liner_oil(
         new = np.asarray(skirt.series["oil_ring_supply"], float)
         w = LINER_RELAXATION
         supply = new if supply is None else w * new + (1.0 - w) * supply
-        again = COMPONENT_SOLVERS["rings"](replace(state, oil_ring_supply=supply), case)
+        state = replace(state, oil_ring_supply=supply)
+        again = COMPONENT_SOLVERS["rings"](state, case)
         residual = abs(again.power_loss - rings.power_loss) / max(rings.power_loss, 1e-300)
         rings = again
-        state = _with_rings(replace(state, oil_ring_supply=supply), rings)
+        state = _with_rings(state, rings)
         if residual <= LINER_TOL:
             break
         if rounds < LINER_ROUNDS:
