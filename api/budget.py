@@ -1,20 +1,42 @@
 """Solve budgets: what a request books, in solve units, before anything is queued.
 
 A **solve unit** is about one second of one solver process on the development machine
-(a 2-core x86 box): one case costs the sum of its components' seconds per cycle at a
-1 deg crank step, divided by its step (a 0.25 deg step is four times the work).
-Measured at 2 deg, paper engine, 2000 rpm full load: the crank train alone 0.01 s,
-rings 0.4 s, bearings 2.3 s by finite differences and 0.08 s by the mobility method,
-the skirt 6.2 s; the weights below are those per 1 deg, rounded up.
+(a 2-core x86 box) on a slow day: one case costs the sum of its components' seconds per
+cycle at a 1 deg crank step, divided by its step (a 0.25 deg step is four times the
+work). The weights below are the slowest whole solve measured over 1000-6000 rpm at
+full and part load (paper engine, 0 mm, 1 deg, warm kernels; 2026-12-24, a fast day
+with a CI run beside it), doubled for a slow day, since this machine's speed drifts by
+about two between days, and rounded up:
+
+=====================================  ============  =======
+component                               measured [s]  weight
+=====================================  ============  =======
+crank train                                    0.003     0.05
+skirt, Reynolds film                            0.69      1.5
+skirt, Reynolds film, compliant lands           2.62      6
+skirt, mass-conserving film                  26-43        60
+rings                                           0.12      0.25
+bearings, finite differences                    0.21      0.5
+bearings, mobility                              0.03      0.1
+=====================================  ============  =======
+
+A compliant skirt is booked as :data:`COMPLIANT_SKIRT_FACTOR` rigid ones. With the
+rings in the case, the mass-conserving skirt is solved once more for each round in
+which the rings read its liner oil (``solver.case.share_liner_oil``): measured, the
+skirt and rings together took 0.9-4.0 times the skirt alone (three rounds at 2000 rpm),
+and the case books :data:`LINER_SKIRT_SOLVES` skirt solves.
 
 A sweep books its cells, plus ``max_evaluations`` search cases per operating point
 when it refines; an optimisation books ``grid_points + max_evaluations`` cases per
 operating point, plus one crank-train case per point for fuel shares. These are
 upper bounds (cached cells cost nothing; a search may stop early).
 
-Two bounds (``api.settings``): one request may book at most ``DESAXE_MAX_REQUEST_COST``
-(past it: 422 naming the estimate, the limit and the fix), and one API key may have at
-most ``DESAXE_MAX_KEY_COST`` queued or running (past it: 429 with ``Retry-After``).
+Three bounds (``api.settings``): one request may book at most ``DESAXE_MAX_REQUEST_COST``
+(past it: 422 naming the estimate, the limit and the fix); one API key may have at most
+``DESAXE_MAX_KEY_COST`` queued or running (past it: 429 with ``Retry-After``); and one
+case may not be estimated to take longer than ``DESAXE_SOLVE_TIMEOUT_S``, which would
+stop it unfinished (past it: 422 naming the estimate, the timeout and the finest step
+that fits, :class:`TooLong`).
 """
 
 from __future__ import annotations
@@ -25,34 +47,89 @@ from typing import Any
 
 CRANK_TRAIN_UNITS = 0.05
 """Units per cycle at 1 deg of the crank train (kinematics, gas and inertia forces)."""
-COMPONENT_UNITS: dict[str, float] = {"skirt": 13.0, "rings": 1.0, "bearings": 5.0}
-"""Units per cycle at 1 deg of each lubricated component (bearings by FD)."""
-MOBILITY_BEARINGS_UNITS = 0.2
+SKIRT_UNITS: dict[str, float] = {"reynolds": 1.5, "mass_conserving": 60.0}
+"""Units per cycle at 1 deg of a rigid skirt, by its film model."""
+COMPLIANT_SKIRT_FACTOR = 4.0
+"""A skirt with compliant lands (``land_stiffness_N_per_um``) against a rigid one."""
+LINER_SKIRT_SOLVES = 4.0
+"""Skirt solves of a case whose rings read the mass-conserving skirt's liner oil."""
+COMPONENT_UNITS: dict[str, float] = {"rings": 0.25, "bearings": 0.5}
+"""Units per cycle at 1 deg of the rings and of the bearings by finite differences."""
+MOBILITY_BEARINGS_UNITS = 0.1
 """The bearings by the mobility method, per cycle at 1 deg."""
 RETRY_AFTER_BUSY_S = 30
 """Retry-After of a 429: a key's queued work drains in minutes, not seconds."""
 
 
-def case_units(options: Mapping[str, Any]) -> float:
-    """Solve units of one case with these (resolved) ``options``."""
-    step = float(options.get("crank_step_deg") or 1.0)
+def _skirt(case: Mapping[str, Any]) -> Mapping[str, Any]:
+    engine = case.get("engine")
+    skirt = engine.get("skirt") if isinstance(engine, Mapping) else None
+    return skirt if isinstance(skirt, Mapping) else {}
+
+
+def _film(case: Mapping[str, Any]) -> str:
+    return str(_skirt(case).get("film") or "reynolds")
+
+
+def _coupled(case: Mapping[str, Any]) -> bool:
+    """Whether the rings read the mass-conserving skirt's liner oil, in turn with it."""
+    components = case["options"].get("components") or ()
+    return (
+        _film(case) == "mass_conserving"
+        and "rings" in components
+        and "skirt" in components
+        and _skirt(case).get("rings_read_liner", True) is not False
+    )
+
+
+def _compliant(case: Mapping[str, Any]) -> bool:
+    return _skirt(case).get("land_stiffness_N_per_um") is not None
+
+
+def _step(case: Mapping[str, Any]) -> float:
+    return float(case["options"].get("crank_step_deg") or 1.0)
+
+
+def cycle_units(case: Mapping[str, Any]) -> float:
+    """Solve units of one cycle at 1 deg of a (resolved) case: a request's ``engine``
+    and ``options``, as ``CaseCreate.model_dump(mode="json")`` gives them (a sweep's
+    ``base``); an engine of another form is booked as the Reynolds default."""
+    options = case["options"]
     per_cycle = CRANK_TRAIN_UNITS
     for name in options.get("components") or ():
-        if name == "bearings" and options.get("bearing_method") == "mobility":
+        if name == "skirt":
+            skirt = SKIRT_UNITS.get(_film(case), SKIRT_UNITS["mass_conserving"])
+            skirt *= COMPLIANT_SKIRT_FACTOR if _compliant(case) else 1.0
+            per_cycle += skirt * (LINER_SKIRT_SOLVES if _coupled(case) else 1.0)
+        elif name == "bearings" and options.get("bearing_method") == "mobility":
             per_cycle += MOBILITY_BEARINGS_UNITS
         else:
             per_cycle += COMPONENT_UNITS.get(name, 1.0)
-    return per_cycle / step
+    return per_cycle
 
 
-def _what(options: Mapping[str, Any]) -> str:
-    names = [
-        "bearings (mobility)" if c == "bearings" and options.get("bearing_method") == "mobility"
-        else c
-        for c in options.get("components") or ()
-    ]  # fmt: skip
+def case_units(case: Mapping[str, Any]) -> float:
+    """Solve units of one (resolved) case: :func:`cycle_units` over its crank step."""
+    return cycle_units(case) / _step(case)
+
+
+def _what(case: Mapping[str, Any]) -> str:
+    options = case["options"]
+    names = []
+    for c in options.get("components") or ():
+        if c == "bearings" and options.get("bearing_method") == "mobility":
+            names.append("bearings (mobility)")
+        elif c == "skirt":
+            how = ["mass-conserving" if _film(case) == "mass_conserving" else "Reynolds"]
+            if _compliant(case):
+                how.append("compliant")
+            if _coupled(case):
+                how.append(f"{LINER_SKIRT_SOLVES:g} solves with the rings on its oil")
+            names.append(f"skirt ({', '.join(how)})")
+        else:
+            names.append(c)
     components = ", ".join(names) or "the crank train alone"
-    return f"at {float(options.get('crank_step_deg') or 1.0):g} deg with {components}"
+    return f"at {_step(case):g} deg with {components}"
 
 
 @dataclass(frozen=True)
@@ -67,7 +144,7 @@ class Estimate:
 
 def sweep_estimate(request: Mapping[str, Any]) -> Estimate:
     """A sweep request (``SweepCreate.model_dump(mode="json")``)."""
-    options = request["base"]["options"]
+    base = request["base"]
     points = len(request["operating_points"])
     offsets = len(request["crank_offsets_mm"])
     searches = (
@@ -79,25 +156,24 @@ def sweep_estimate(request: Mapping[str, Any]) -> Estimate:
     detail = f"{points} operating points x {offsets} offsets"
     if searches:
         detail += f" + {points} x {request['max_evaluations']} search evaluations"
-    detail += f" = {solves} cases {_what(options)}"
-    return Estimate(solves, solves * case_units(options), detail)
+    detail += f" = {solves} cases {_what(base)}"
+    return Estimate(solves, solves * case_units(base), detail)
 
 
 def optimize_estimate(request: Mapping[str, Any]) -> Estimate:
     """An optimisation request (``OptimizeCreate.model_dump(mode="json")``)."""
-    options = request["base"]["options"]
+    base = request["base"]
     points = len(request["operating_points"])
     per_point = int(request["grid_points"]) + int(request["max_evaluations"])
     fuel = points if request.get("weights") == "fuel" else 0
     solves = points * per_point + fuel
-    cost = points * per_point * case_units(options) + fuel * case_units(
-        {**options, "components": []}
-    )
+    crank_train = {**base, "options": {**base["options"], "components": []}}
+    cost = points * per_point * case_units(base) + fuel * case_units(crank_train)
     detail = (
         f"{points} operating points x ({request['grid_points']} grid points + "
         f"{request['max_evaluations']} evaluations)"
         + (f" + {fuel} crank-train cases for the fuel shares" if fuel else "")
-        + f" = {solves} cases {_what(options)}"
+        + f" = {solves} cases {_what(base)}"
     )
     return Estimate(solves, cost, detail)
 
@@ -138,3 +214,31 @@ class KeyBusy(Exception):
             f"try again in {RETRY_AFTER_BUSY_S} s, once some have finished, or cancel some "
             "(DELETE /v1/cases/{id}, /v1/sweeps/{id}, /v1/optimize/{id})"
         )
+
+
+class TooLong(Exception):
+    """One case estimated to outlast the solve timeout, which would stop it unfinished
+    (422): refused before anything is queued, naming the finest step that fits."""
+
+    def __init__(self, case: Mapping[str, Any], timeout_s: float, where: str = "options") -> None:
+        self.estimate, self.timeout_s = case_units(case), timeout_s
+        self.where = where
+        self.finest_step_deg = cycle_units(case) / timeout_s
+        fixes = [f"a crank_step_deg of at least {self.finest_step_deg:.2g} deg"]
+        if _coupled(case):
+            fixes.append("skirt.rings_read_liner false (one skirt solve, not about four)")
+        if _film(case) == "mass_conserving":
+            fixes.append("skirt.film 'reynolds' (about 40 times faster)")
+        if _compliant(case):
+            fixes.append("a rigid skirt (skirt.land_stiffness_N_per_um null)")
+        super().__init__(
+            f"one case would take about {self.estimate:.0f} solve units ({_what(case)}), "
+            f"longer than the solve timeout of {timeout_s:g} s (DESAXE_SOLVE_TIMEOUT_S), "
+            f"which would stop it unfinished; ask for {', or '.join(fixes)}"
+        )
+
+
+def check_duration(case: Mapping[str, Any], timeout_s: float, where: str = "options") -> None:
+    """:class:`TooLong` if one ``case`` would be estimated past ``timeout_s``."""
+    if case_units(case) > timeout_s:
+        raise TooLong(case, timeout_s, where)

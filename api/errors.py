@@ -21,7 +21,7 @@ from sqlalchemy.exc import OperationalError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from api.budget import RETRY_AFTER_BUSY_S, KeyBusy, OverBudget
+from api.budget import RETRY_AFTER_BUSY_S, KeyBusy, OverBudget, TooLong
 from api.guard import escaped
 from api.jobs import CaseFinished, CaseNotDone, CaseNotFound, NotOwner, QueueFull
 from api.problems import problem
@@ -249,6 +249,20 @@ async def _over_budget(request: Request, exc: Exception) -> JSONResponse:
     return problem(422, str(exc), kind="over-budget", errors=errors)
 
 
+async def _too_long(request: Request, exc: Exception) -> JSONResponse:
+    assert isinstance(exc, TooLong)
+    errors = [
+        {
+            "type": "too_long",
+            "loc": ["body", *exc.where.split("."), "crank_step_deg"],
+            "msg": str(exc),
+            "input": round(exc.estimate, 1),
+            "ctx": {"timeout_s": exc.timeout_s, "finest_step_deg": exc.finest_step_deg},
+        }
+    ]
+    return problem(422, str(exc), kind="too-long", errors=errors)
+
+
 async def _key_busy(request: Request, exc: Exception) -> JSONResponse:
     return problem(429, str(exc), kind="key-busy", headers={"Retry-After": str(RETRY_AFTER_BUSY_S)})
 
@@ -299,6 +313,7 @@ def install(app: FastAPI) -> None:
     app.add_exception_handler(CaseFinished, _finished)
     app.add_exception_handler(NotOwner, _not_owner)
     app.add_exception_handler(OverBudget, _over_budget)
+    app.add_exception_handler(TooLong, _too_long)
     app.add_exception_handler(KeyBusy, _key_busy)
     app.add_exception_handler(QueueFull, _queue_full)
     app.add_exception_handler(OperationalError, _store_error)

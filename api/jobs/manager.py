@@ -30,13 +30,13 @@ import math
 import time
 import uuid
 from collections import OrderedDict
-from collections.abc import Awaitable, Callable, Iterable
+from collections.abc import Awaitable, Callable, Iterable, Mapping
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from typing import Any
 
-from api.budget import KeyBusy, case_units
+from api.budget import KeyBusy, case_units, check_duration
 from api.jobs.executor import Executor, T
 from api.jobs.worker import SolveError, SolveOutput, WorkerEvent
 from api.schemas.case import CaseCreate
@@ -213,6 +213,10 @@ class JobManager:
     def booked(self, key: str) -> float:
         """Solve units ``key`` has queued or running in this process."""
         return math.fsum(self._booked.get(key, {}).values())
+
+    def check_duration(self, case: Mapping[str, Any], where: str = "options") -> None:
+        """:class:`~api.budget.TooLong` if one such case would outlast the solve timeout."""
+        check_duration(case, self._timeout_s, where)
 
     def check_budget(self, key: str, cost: float) -> None:
         """:class:`KeyBusy` if ``cost`` more would take ``key`` past its bound; a key
@@ -417,7 +421,8 @@ class JobManager:
         holds a claim on it. A sweep passes its own ``holder`` token instead, and its
         cases are not booked on the key one by one (the sweep is, as a whole).
 
-        A new case is booked on ``creator``'s budget: :class:`KeyBusy` past it."""
+        A new case is booked on ``creator``'s budget: :class:`KeyBusy` past it; one
+        estimated to outlast the solve timeout is refused, :class:`~api.budget.TooLong`."""
         # hashing a 20000-point trace takes a few ms: not on the event loop
         job_id, request = await asyncio.to_thread(
             lambda: (case.case_id(), case.model_dump(mode="json"))
@@ -434,7 +439,8 @@ class JobManager:
             hit = await self._cached(job_id)
             if hit is not None:
                 return Submission(hit, hit=True)
-            cost = case_units(request["options"]) if holder is None else 0.0
+            check_duration(request, self._timeout_s)
+            cost = case_units(request) if holder is None else 0.0
             if holder is None:
                 self.check_budget(creator, cost)
             record = await self._enqueue(job_id, request, creator)

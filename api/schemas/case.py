@@ -32,11 +32,12 @@ from solver.params import (
 )
 
 MIN_STEP_WITH_COMPONENTS_DEG = 0.25
-"""Finest crank step with a lubricated component. A full case takes about 3 s at 1 deg
-(skirt 1.3 s, FD bearings 0.6-1 s; quiet 2-core machine) and grows linearly with the
-steps, so 0.25 deg bounds a case near 15 s, and near a minute on a loaded machine:
-well inside the default solve timeout of 300 s, and no request can book a worker for
-hours."""
+"""Finest crank step with a lubricated component. A full case on the defaults takes
+about 1 s at 1 deg (Reynolds skirt 0.6-0.7 s, FD bearings 0.2 s; 2-core machine) and
+grows linearly with the steps, so 0.25 deg bounds it near 4 s, and near 10 s on a
+loaded machine. Slower options (the mass-conserving skirt, 26-43 s at 1 deg alone) are
+bounded by the solve timeout instead: a case estimated past it is refused before it is
+queued (``api.budget.TooLong``)."""
 
 
 class OptionsSchema(BaseModel):
@@ -80,7 +81,7 @@ class OptionsSchema(BaseModel):
                 ("crank_step_deg",),
                 self.crank_step_deg,
                 f">= {MIN_STEP_WITH_COMPONENTS_DEG} deg with {', '.join(self.components)}",
-                "a finer step multiplies a lubricated solve of about 20 s at 1 deg; "
+                "a finer step multiplies a lubricated solve of 1-100 s at 1 deg; "
                 "finer steps are for the crank train alone (components [])",
             )
         return self

@@ -235,8 +235,9 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.film"),
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
-        "fed by the oil on the liner; 10-70x slower, the skirt alone 20-35 s at 1 deg and "
-        "a case with the rings 3-4 times that (rings_read_liner); its path can "
+        "fed by the oil on the liner; 10-70x slower, the skirt alone 20-43 s at 1 deg and "
+        "a case with the rings 3-4 times that (rings_read_liner), so a case finer "
+        "than the solve timeout allows is refused (422 too-long); its path can "
         "alternate over part of the cycle, so its cycles end when the trace repeats, "
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
         "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "

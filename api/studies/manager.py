@@ -385,6 +385,7 @@ class SweepManager:
         )
         estimate = sweep_estimate(request)
         if not resumed:
+            self._jobs.check_duration(request["base"], "base.options")
             self._within_limit("sweep", estimate)
         how = await self._existing(sweep_id, creator)
         if how is not None:
@@ -415,6 +416,7 @@ class SweepManager:
         )
         estimate = optimize_estimate(request)
         if not resumed:
+            self._jobs.check_duration(request["base"], "base.options")
             self._within_limit("optimize", estimate)
         how = await self._existing(optimize_id, creator)
         if how is not None:

@@ -81,7 +81,7 @@ async def test_the_issue_s_optimisation_is_refused_naming_estimate_limit_and_fix
         problem = r.json()
         assert problem["type"] == "/problems/over-budget"
         detail = problem["detail"]
-        assert "100588 solve units" in detail  # the estimate
+        assert "12148 solve units" in detail  # the estimate
         assert "1340 cases" in detail  # 20 x (26 + 40) + 20 fuel-share cases
         assert "7200" in detail  # the limit
         assert "DESAXE_MAX_REQUEST_COST" in detail
@@ -106,20 +106,20 @@ async def test_a_sweep_past_the_bound_is_refused_and_a_coarser_one_accepted(
             "max_evaluations": 10,
         }
 
-    # 15 cells + 3 x 10 search cases = 45 cases of 19.05 units per cycle at 1 deg
-    async with serving(_app(tmp_path, max_request_cost=1000)) as c:
+    # 15 cells + 3 x 10 search cases = 45 cases of 2.3 units per cycle at 1 deg
+    async with serving(_app(tmp_path, max_request_cost=150)) as c:
         r = await c.post("/v1/sweeps", json=sweep(0.5))
         assert r.status_code == 422, r.text
         detail = r.json()["detail"]
-        assert "the sweep would book about 1714 solve units" in detail
+        assert "the sweep would book about 207 solve units" in detail
         assert "3 operating points x 5 offsets + 3 x 10 search evaluations = 45 cases" in detail
-        assert "over the limit of 1000 per request" in detail
+        assert "over the limit of 150 per request" in detail
         assert "coarser crank_step_deg" in detail
         assert nothing_queued(tmp_path) == (0, 0)
-        r = await c.post("/v1/sweeps", json=sweep(1.0))  # 857 units: within the bound
+        r = await c.post("/v1/sweeps", json=sweep(1.0))  # 103.5 units: within the bound
         assert r.status_code == 202, r.text
         assert r.json()["estimated_solves"] == 45
-        assert r.json()["estimated_cost"] == pytest.approx(857.2, abs=0.1)
+        assert r.json()["estimated_cost"] == pytest.approx(103.5, abs=0.1)
 
 
 async def test_the_estimate_is_stated_in_the_202_and_on_get(tmp_path: Path) -> None:
@@ -140,15 +140,15 @@ async def test_the_estimate_is_stated_in_the_202_and_on_get(tmp_path: Path) -> N
     async with serving(_app(tmp_path)) as c:
         r = await c.post("/v1/sweeps", json=sweep)
         assert r.status_code == 202, r.text
-        # 4 cells + 2 points x 12 search evaluations, 0.25 units each (crank train and
+        # 4 cells + 2 points x 12 search evaluations, 0.15 units each (crank train and
         # mobility bearings at 1 deg)
-        assert (r.json()["estimated_solves"], r.json()["estimated_cost"]) == (28, 7.0)
+        assert (r.json()["estimated_solves"], r.json()["estimated_cost"]) == (28, 4.2)
         got = (await c.get(r.headers["location"])).json()
-        assert (got["estimated_solves"], got["estimated_cost"]) == (28, 7.0)
+        assert (got["estimated_solves"], got["estimated_cost"]) == (28, 4.2)
         r = await c.post("/v1/optimize", json=optimize)
         assert r.status_code == 202, r.text
-        # 2 x (6 grid + 12 evaluations) x 0.25 + 2 fuel-share cases x 0.05
-        assert (r.json()["estimated_solves"], r.json()["estimated_cost"]) == (38, 9.1)
+        # 2 x (6 grid + 12 evaluations) x 0.15 + 2 fuel-share cases x 0.05
+        assert (r.json()["estimated_solves"], r.json()["estimated_cost"]) == (38, 5.5)
 
 
 async def test_a_key_with_too_much_queued_gets_429_with_retry_after(tmp_path: Path) -> None:
@@ -224,12 +224,12 @@ async def finished(client: Any, case_id: str) -> None:
 def test_the_estimates_by_hand() -> None:
     from api.budget import CRANK_TRAIN_UNITS, case_units, optimize_estimate, sweep_estimate
 
-    assert case_units({"crank_step_deg": 1.0, "components": []}) == CRANK_TRAIN_UNITS
-    assert case_units({**EVERYTHING}) == pytest.approx((0.05 + 13 + 1 + 5) / 0.25)
-    assert case_units(MOBILITY) == pytest.approx(0.25)
+    assert case_units({"options": {"crank_step_deg": 1.0, "components": []}}) == CRANK_TRAIN_UNITS
+    assert case_units({"options": EVERYTHING}) == pytest.approx((0.05 + 1.5 + 0.25 + 0.5) / 0.25)
+    assert case_units({"options": MOBILITY}) == pytest.approx(0.15)
     est = optimize_estimate(the_issue_s_optimisation() | {"base": {"options": EVERYTHING}})
     assert est.solves == 20 * (26 + 40) + 20  # 540 queued at once on main, 800 to come
-    assert est.cost == pytest.approx(20 * 66 * 76.2 + 20 * 0.2)
+    assert est.cost == pytest.approx(20 * 66 * 9.2 + 20 * 0.2)
     sweep = {
         "base": {"options": MOBILITY},
         "crank_offsets_mm": [0.0],
@@ -238,4 +238,98 @@ def test_the_estimates_by_hand() -> None:
         "max_evaluations": 12,
     }
     assert sweep_estimate(sweep).solves == 2  # one offset: nothing to search
-    assert math.isclose(sweep_estimate({**sweep, "objective": None}).cost, 0.5)
+    assert math.isclose(sweep_estimate({**sweep, "objective": None}).cost, 0.3)
+
+
+MC_SKIRT = {"film": "mass_conserving"}
+WITH_RINGS = {"crank_step_deg": 1.0, "components": ["skirt", "rings"]}
+
+
+def test_the_skirt_is_booked_by_its_film_its_compliance_and_its_rounds_with_the_rings() -> None:
+    """Measured at 1 deg (api.budget): the mass-conserving skirt alone 26-43 s against the
+    Reynolds film's 0.7 s, a compliant Reynolds skirt 2.6 s; with the rings reading its
+    liner oil, the case 0.9-4.0 times the skirt alone (one skirt solve a round)."""
+    from api.budget import case_units
+
+    def units(skirt: dict[str, Any], options: dict[str, Any]) -> float:
+        return case_units({"engine": {"skirt": skirt}, "options": options})
+
+    alone = {"crank_step_deg": 1.0, "components": ["skirt"]}
+    assert units({}, alone) == pytest.approx(0.05 + 1.5)
+    assert units({"film": "reynolds"}, WITH_RINGS) == pytest.approx(0.05 + 1.5 + 0.25)
+    assert units({"land_stiffness_N_per_um": 10}, alone) == pytest.approx(0.05 + 6)
+    assert units(MC_SKIRT, alone) == pytest.approx(0.05 + 60)
+    assert units(MC_SKIRT, WITH_RINGS) == pytest.approx(0.05 + 4 * 60 + 0.25)
+    uncoupled = {**MC_SKIRT, "rings_read_liner": False}
+    assert units(uncoupled, WITH_RINGS) == pytest.approx(0.05 + 60 + 0.25)
+    assert units(MC_SKIRT, {"crank_step_deg": 1.0, "components": ["rings"]}) == 0.3
+    assert units(MC_SKIRT, {**alone, "crank_step_deg": 0.5}) == pytest.approx(2 * 60.05)
+
+
+def mc_case(step: float, **skirt: Any) -> dict[str, Any]:
+    return case_body(
+        engine={"preset": "paper-l4-1.5", "skirt": {**MC_SKIRT, **skirt}},
+        options={**WITH_RINGS, "crank_step_deg": step},
+    )
+
+
+async def test_a_case_that_would_outlast_the_solve_timeout_is_refused_naming_the_finest_step(
+    tmp_path: Path,
+) -> None:
+    """The mass-conserving skirt with the rings on its oil, at 0.5 deg: about 480 units
+    (4 skirt solves of 60 units a cycle, twice the cycles), past the default timeout of
+    300 s. Before, it was queued and stopped unfinished after 300 s of a worker's time
+    (measured: 104 s at 1 deg on a fast day)."""
+    async with serving(_app(tmp_path)) as c:
+        r = await c.post("/v1/cases", json=mc_case(0.5))
+        assert r.status_code == 422, r.text
+        problem = r.json()
+        assert problem["type"] == "/problems/too-long"
+        detail = problem["detail"]
+        assert "about 481 solve units" in detail
+        assert "skirt (mass-conserving, 4 solves with the rings on its oil), rings" in detail
+        assert "longer than the solve timeout of 300 s (DESAXE_SOLVE_TIMEOUT_S)" in detail
+        assert "a crank_step_deg of at least 0.8 deg" in detail  # 240.3 units / 300 s
+        assert "skirt.rings_read_liner false" in detail
+        assert "skirt.film 'reynolds'" in detail
+        (error,) = problem["errors"]
+        assert error["loc"] == ["body", "options", "crank_step_deg"]
+        assert error["ctx"]["timeout_s"] == 300
+        assert error["ctx"]["finest_step_deg"] == pytest.approx(240.3 / 300)
+        health = (await c.get("/health")).json()
+        assert health["queued"] + health["running"] + health["solves"] == 0
+        # at 1 deg it fits; so does 0.5 deg with the rings on their own oil
+        for body in (mc_case(1.0), mc_case(0.5, rings_read_liner=False)):
+            r = await c.post("/v1/cases", json=body)
+            assert r.status_code == 202, r.text
+    assert nothing_queued(tmp_path)[1] == 0
+
+
+async def test_a_longer_timeout_admits_the_finer_step(tmp_path: Path) -> None:
+    async with serving(_app(tmp_path, solve_timeout_s=600)) as c:
+        r = await c.post("/v1/cases", json=mc_case(0.5))
+        assert r.status_code == 202, r.text
+
+
+async def test_a_sweep_whose_cells_would_outlast_the_timeout_is_refused_before_any_is_queued(
+    tmp_path: Path,
+) -> None:
+    base = mc_case(0.5)
+    sweep = {
+        "base": {"engine": base["engine"], "options": base["options"]},
+        "crank_offsets_mm": [0, 10],
+        "operating_points": [{"speed_rpm": 2000, "load": "full"}],
+        "objective": None,
+    }
+    async with serving(_app(tmp_path)) as c:
+        for path in ("/v1/sweeps", "/v1/optimize"):
+            body = sweep if path == "/v1/sweeps" else {
+                "base": sweep["base"], "operating_points": sweep["operating_points"],
+                "objective": "skirt", "bounds_mm": [0, 10],
+            }  # fmt: skip
+            r = await c.post(path, json=body)
+            assert r.status_code == 422, r.text
+            problem = r.json()
+            assert problem["type"] == "/problems/too-long"
+            assert problem["errors"][0]["loc"] == ["body", "base", "options", "crank_step_deg"]
+    assert nothing_queued(tmp_path) == (0, 0)
