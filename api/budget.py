@@ -22,9 +22,10 @@ bearings, mobility                              0.03      0.1
 
 A compliant skirt is booked as :data:`COMPLIANT_SKIRT_FACTOR` rigid ones. With the
 rings in the case, the mass-conserving skirt is solved once more for each round in
-which the rings read its liner oil (``solver.case.share_liner_oil``): measured, the
-skirt and rings together took 0.9-4.0 times the skirt alone (three rounds at 2000 rpm),
-and the case books :data:`LINER_SKIRT_SOLVES` skirt solves.
+which the rings read its liner oil (``solver.case.share_liner_oil``), each round going
+on from where the last ended: measured, the skirt and the rings together took 1.6-2.4
+times the skirt alone (2-3 rounds at 1000-4000 rpm; 3.2-4.0 times while each round
+started from rest), and the case books :data:`LINER_SKIRT_SOLVES` skirt solves.
 
 A sweep books its cells, plus ``max_evaluations`` search cases per operating point
 when it refines; an optimisation books ``grid_points + max_evaluations`` cases per
@@ -51,7 +52,7 @@ SKIRT_UNITS: dict[str, float] = {"reynolds": 1.5, "mass_conserving": 60.0}
 """Units per cycle at 1 deg of a rigid skirt, by its film model."""
 COMPLIANT_SKIRT_FACTOR = 4.0
 """A skirt with compliant lands (``land_stiffness_N_per_um``) against a rigid one."""
-LINER_SKIRT_SOLVES = 4.0
+LINER_SKIRT_SOLVES = 3.0
 """Skirt solves of a case whose rings read the mass-conserving skirt's liner oil."""
 COMPONENT_UNITS: dict[str, float] = {"rings": 0.25, "bearings": 0.5}
 """Units per cycle at 1 deg of the rings and of the bearings by finite differences."""

@@ -207,8 +207,8 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "reynolds",
         "the Reynolds film (flooded) stays the default: the mass-conserving film "
         "(Elrod-Adams, fed from the liner) is an option, 10-70x slower (the skirt alone "
-        "in 20-35 s at 1 deg, a case with the rings 3-4 times that, as they share its "
-        "liner oil), whose path can alternate over part of the cycle, so its cycles also "
+        "in 20-43 s at 1 deg, a case with the rings 1.6-2.4 times that, as they share "
+        "its liner oil), whose path can alternate over part of the cycle, so its cycles also "
         "end when its power repeats to 1e-3 three times running, or else as the mean of "
         "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by "
         "0.1-1.7 % with each halving of the step from 2 deg (full load at 1 deg about 2 % "
@@ -240,9 +240,10 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "mass-conserving film with the rings: the skirt and the rings share the liner's oil "
         "(issue 15); at 2000 rpm full load the ring pack loses 0.8/0.3/0.15 % more at "
         "2/1/0.5 deg, all in the 30 deg after each TDC, where the oil ring meets the film "
-        "it left on its up-stroke; three rounds of the rings and the skirt, so a case takes "
-        "3-4 times as long (21 s against 75 s at 1 deg) (docs/validation.md, The rings on "
-        "the skirt's liner oil)",
+        "it left on its up-stroke; two or three rounds of the rings and the skirt, each "
+        "skirt going on from where the last ended, so a case takes 1.6-2.4 times as long "
+        "as the skirt alone (28 s against 66 s at 1 deg) (docs/validation.md, The rings "
+        "on the skirt's liner oil)",
     ),
 )
 

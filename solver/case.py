@@ -38,9 +38,9 @@ from solver.params import KNOWN_COMPONENTS, Case, Engine, OperatingPoint, Option
 from solver.presets import PAPER_L4, load_preset
 from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import PAPER_L4_RINGS, rings_component
-from solver.skirt import skirt_component
+from solver.skirt import SkirtMarch, skirt_component
 
-SOLVER_VERSION = "0.7.6"
+SOLVER_VERSION = "0.7.7"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
@@ -98,11 +98,19 @@ def run_case(case: Case, progress: Progress | None = None) -> Result:
     component_results: dict[str, ComponentResult] = {}
     for k, name in enumerate(solved):
         check_time("the case, before the {}", name)
-        result = COMPONENT_SOLVERS[name](state, case)
+        coupled = name == "skirt" and "rings" in component_results
+        march = SkirtMarch() if coupled else None  # each round goes on from the last
+        result = (
+            skirt_component(state, case, march=march)
+            if coupled
+            else COMPONENT_SOLVERS[name](state, case)
+        )
         if name == "rings":
             state = _with_rings(state, result)
-        if name == "skirt" and "rings" in component_results and "oil_ring_supply" in result.series:
-            rings, result, state = share_liner_oil(state, case, component_results["rings"], result)
+        if coupled and "oil_ring_supply" in result.series:
+            rings, result, state = share_liner_oil(
+                state, case, component_results["rings"], result, march
+            )
             component_results["rings"] = rings
         component_results[name] = result
         if name in ("rings", "skirt"):
@@ -189,7 +197,11 @@ def _with_rings(state: CrankTrainState, rings: ComponentResult) -> CrankTrainSta
 
 
 def share_liner_oil(
-    state: CrankTrainState, case: Case, rings: ComponentResult, skirt: ComponentResult
+    state: CrankTrainState,
+    case: Case,
+    rings: ComponentResult,
+    skirt: ComponentResult,
+    march: SkirtMarch | None = None,
 ) -> tuple[ComponentResult, ComponentResult, CrankTrainState]:
     """The ring pack and the mass-conserving skirt on the same liner oil, solved in turn.
 
@@ -199,9 +211,11 @@ def share_liner_oil(
     trail, the crank's oil between the lands and the ring's own bow,
     ``oil_ring_supply``). Each new map (relaxed, :data:`LINER_RELAXATION`) gives the
     rings again, each new ring pack the skirt again, until the ring pack's power repeats
-    within :data:`LINER_TOL`, in at most :data:`LINER_ROUNDS` ring-pack solves. Returns
-    the rings (their convergence with ``liner_rounds`` and ``liner_residual``), the skirt
-    and the state with both.
+    within :data:`LINER_TOL`, in at most :data:`LINER_ROUNDS` ring-pack solves. With
+    ``march`` (the first skirt solve's :class:`~solver.skirt.SkirtMarch`) each round's
+    skirt goes on from where the last one ended, not from rest. Returns the rings (their
+    convergence with ``liner_rounds`` and ``liner_residual``), the skirt and the state
+    with both.
     """
     residual = math.inf
     supply: np.ndarray | None = None
@@ -218,7 +232,7 @@ def share_liner_oil(
         if residual <= LINER_TOL:
             break
         if rounds < LINER_ROUNDS:
-            skirt = COMPONENT_SOLVERS["skirt"](state, case)
+            skirt = skirt_component(state, case, march=march)
     else:
         raise ConvergenceError(
             f"the rings and the skirt on the liner's oil: the ring pack's power still "

@@ -236,7 +236,7 @@ class SkirtSchema(_Section):
         description="Skirt film model: 'reynolds' (ruptures at 0 gauge, flooded or a static "
         "fill) or 'mass_conserving' (Elrod-Adams film fraction carried from step to step, "
         "fed by the oil on the liner; 10-70x slower, the skirt alone 20-43 s at 1 deg and "
-        "a case with the rings 3-4 times that (rings_read_liner), so a case finer "
+        "a case with the rings 1.6-2.4 times that (rings_read_liner), so a case finer "
         "than the solve timeout allows is refused (422 too-long); its path can "
         "alternate over part of the cycle, so its cycles end when the trace repeats, "
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
@@ -270,8 +270,9 @@ class SkirtSchema(_Section):
         _default_of(_SKIRT, "lubricant.rings_read_liner"),
         description="Mass-conserving film, with the rings in the case: the oil-control ring "
         "reads the oil this film leaves on the liner below it on its down-stroke, the rings "
-        "and the skirt solved in turn until the ring pack's power repeats to 0.5 % (three "
-        "rounds, each a skirt solve: a case takes 3-4 times as long); false: the ring "
+        "and the skirt solved in turn until the ring pack's power repeats to 0.5 % (two or "
+        "three rounds, each a skirt solve going on from the last: a case takes 1.6-2.4 "
+        "times as long); false: the ring "
         "pack's own oil_film_um there",
     )
 

@@ -1624,11 +1624,34 @@ _MAX_SUBSTEPS = 16
 backward-Euler substeps, the load interpolated linearly across the step."""
 
 
+class SkirtMarch:
+    """Where a mass-conserving skirt solve ended, to go on from: its lands, the liner's
+    oil under them and its march (state and history) at the end of its last cycle.
+
+    :func:`solve_skirt` given one fills it; given it again, for the same skirt, grid
+    and crank step, it goes on from there rather than from rest: no warm-up, and the
+    cycles compared from the first. ``solver.case.share_liner_oil`` resumes each
+    round's skirt from the last round's, whose loads differ only by the rings'
+    friction and film. It lives in one process and in no result.
+    """
+
+    def __init__(self) -> None:
+        self.march: _March | None = None
+        self.key: tuple = ()
+
+    def resumes(self, key: tuple) -> _March | None:
+        """The march to go on from, if it was of the same (identical) skirt, numerics,
+        crank step and cycle; else ``None``."""
+        same = len(key) == len(self.key) and all(a is b for a, b in zip(key, self.key, strict=True))
+        return self.march if self.march is not None and same else None
+
+
 def solve_skirt(
     state: CrankTrainState,
     params: SkirtParams = PAPER_L4_SKIRT,
     numerics: SkirtNumerics | None = None,
     viscosity: lube.FilmViscosity | None = None,
+    march: SkirtMarch | None = None,
 ) -> ComponentResult:
     """Secondary motion and friction of the skirt over the cycle
     (docs/model.md §Skirt equation of motion).
@@ -1638,6 +1661,8 @@ def solve_skirt(
     viscosity : the film's oil at each crank step, thinned at each node's ``|U|/h``
         (the engine's oil at the liner under the skirt, :func:`skirt_viscosity`);
         ``None``: the lubricant's fixed ``viscosity`` throughout
+    march : the mass-conserving film's end state, filled for a later solve, or taken
+        up from an earlier one of the same skirt, grid and step (:class:`SkirtMarch`)
 
     From rest, a first pass over the cycle at ``warmup_step_deg`` (when that is at
     least twice the case's step), its last ``warmup_tail_deg`` at the case's step,
@@ -1656,13 +1681,21 @@ def solve_skirt(
     """
     num = numerics or SkirtNumerics()
     t_start = time.perf_counter()
+    n = state.crank_deg.size
+    key = (params, numerics, state.crank_deg)  # the viscosity comes with the loads
     params = with_small_end(params, state)
     m = params.inertia
     cp, cg = state.geom.pin_offset, params.geometry.cg_offset
-    model = _Model(params, num, cp)
-    stepper = _Stepper(model, params, num, cp)
+    resumed = march.resumes(key) if march is not None else None
+    if resumed is None:
+        model = _Model(params, num, cp)
+        stepper = _Stepper(model, params, num, cp)
+    else:
+        stepper = resumed.stepper
+        model = stepper.model
+        model.stats = _Stats(timer=model.stats.timer)  # this solve's counters alone
+        model.stats.timer.film = model.stats.timer.psor = model.stats.timer.jacobian = 0.0
     kin = state.kin
-    n = state.crank_deg.size
     dt = state.step / kin.omega
     fgas = np.asarray(state.forces.gas_force, float)
     fpis = -m.piston_mass * np.asarray(kin.Ydd, float)
@@ -1685,20 +1718,20 @@ def solve_skirt(
     ])  # fmt: skip
     clear = params.geometry.clearance
     crank = np.asarray(state.crank_deg, float)
-    if model.mc:
+    if model.mc and resumed is None:
         model.lay_liner(np.asarray(kin.Y, float))
 
-    march = _March(stepper, num.scheme or ("euler" if model.mc else "bdf2"))
+    marcher = resumed or _March(stepper, num.scheme or ("euler" if model.mc else "bdf2"))
     stride = round(num.warmup_step_deg / math.degrees(state.step))
     tail = min(n, round(num.warmup_tail_deg / math.degrees(state.step)))
     warmup = 0
     tail_end: np.ndarray | None = None
-    if stride >= 2 and n - tail >= 4 * stride:
+    if resumed is None and stride >= 2 and n - tail >= 4 * stride:
         # every stride-th instant, ending where the tail at the case's step begins
         idx = np.arange((n - tail - 1) % stride, n - tail, stride)
-        march.cycle(crank[idx], loads[:, idx], stride * dt, 0)
-        march.restart()
-        tail_tr = march.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
+        marcher.cycle(crank[idx], loads[:, idx], stride * dt, 0)
+        marcher.restart()
+        tail_tr = marcher.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
         warmup = 1
         if tail >= 2 and not model.mc:
             tail_end = _end_state(tail_tr, _end_window(state.step, tail))
@@ -1711,7 +1744,7 @@ def solve_skirt(
     averaged = 0
     for cycles in range(1, num.max_cycles + 1):
         model.books[:] = 0.0
-        tr = march.cycle(crank, loads, dt, cycles)
+        tr = marcher.cycle(crank, loads, dt, cycles)
         tr["power"] = friction_power(tr["ff"], loads[3])
         powers.append(float(np.mean(tr["power"])))
         if model.mc:
@@ -1756,7 +1789,11 @@ def solve_skirt(
             f"{residual:.2e} C, tolerance {num.cycle_tol:.1e} C{power})"
         )
     model.stats.t_total = time.perf_counter() - t_start
+    if march is not None and model.mc:
+        march.march, march.key = marcher, key
     balances = model.balances() if model.mc else {}
+    if resumed is not None:
+        balances = {**balances, "resumed": 1.0}
     if len(powers) >= 2:  # the cycle's power against the one before
         balances = {**balances, "power_change": _changes(powers[-2:])[0]}
     if averaged:
@@ -2060,7 +2097,9 @@ def skirt_viscosity(
     return lube.film_viscosity(oil, t, fx.shear_thinning), t
 
 
-def skirt_component(state: CrankTrainState, case) -> ComponentResult:
+def skirt_component(
+    state: CrankTrainState, case, march: SkirtMarch | None = None
+) -> ComponentResult:
     """The skirt for ``run_case`` (``solver.case.COMPONENT_SOLVERS``).
 
     The engine's ``skirt`` (a :class:`SkirtParams`) if it has one, else
@@ -2069,18 +2108,18 @@ def skirt_component(state: CrankTrainState, case) -> ComponentResult:
     ``engine.skirt_from_oil`` the film takes the engine's oil at each crank step
     (:func:`skirt_viscosity`) at the operating point's temperatures, and
     ``extras.oil`` (:class:`solver.extras.FilmOil`) says what it used; else the
-    lubricant's fixed viscosity.
+    lubricant's fixed viscosity. ``march``: :func:`solve_skirt`'s.
     """
     params = case.engine.skirt or PAPER_L4_SKIRT
     numerics = case.options.skirt_numerics
     oil = case.engine.oil
     if oil is None or not case.engine.skirt_from_oil:
-        result = solve_skirt(state, params, numerics)
+        result = solve_skirt(state, params, numerics, march=march)
         used: FixedViscosity | FilmOil = FixedViscosity(params.lubricant.viscosity)
     else:
         temps = case.operating_point.temperatures or lube.DEFAULT_TEMPERATURES
         vis, t = skirt_viscosity(state, params, oil, temps, case.options.oil_effects)
-        result = solve_skirt(state, params, numerics, viscosity=vis)
+        result = solve_skirt(state, params, numerics, viscosity=vis, march=march)
         power = np.abs(np.asarray(result.series["skirt_power"], float))
         # the viscosity at the least film of the two lands, weighted by the power: what
         # the most sheared faces ran at, where the skirt loses its power

@@ -248,7 +248,7 @@ WITH_RINGS = {"crank_step_deg": 1.0, "components": ["skirt", "rings"]}
 def test_the_skirt_is_booked_by_its_film_its_compliance_and_its_rounds_with_the_rings() -> None:
     """Measured at 1 deg (api.budget): the mass-conserving skirt alone 26-43 s against the
     Reynolds film's 0.7 s, a compliant Reynolds skirt 2.6 s; with the rings reading its
-    liner oil, the case 0.9-4.0 times the skirt alone (one skirt solve a round)."""
+    liner oil, the case 1.6-2.4 times the skirt alone (one skirt solve a round)."""
     from api.budget import case_units
 
     def units(skirt: dict[str, Any], options: dict[str, Any]) -> float:
@@ -259,7 +259,7 @@ def test_the_skirt_is_booked_by_its_film_its_compliance_and_its_rounds_with_the_
     assert units({"film": "reynolds"}, WITH_RINGS) == pytest.approx(0.05 + 1.5 + 0.25)
     assert units({"land_stiffness_N_per_um": 10}, alone) == pytest.approx(0.05 + 6)
     assert units(MC_SKIRT, alone) == pytest.approx(0.05 + 60)
-    assert units(MC_SKIRT, WITH_RINGS) == pytest.approx(0.05 + 4 * 60 + 0.25)
+    assert units(MC_SKIRT, WITH_RINGS) == pytest.approx(0.05 + 3 * 60 + 0.25)
     uncoupled = {**MC_SKIRT, "rings_read_liner": False}
     assert units(uncoupled, WITH_RINGS) == pytest.approx(0.05 + 60 + 0.25)
     assert units(MC_SKIRT, {"crank_step_deg": 1.0, "components": ["rings"]}) == 0.3
@@ -276,26 +276,26 @@ def mc_case(step: float, **skirt: Any) -> dict[str, Any]:
 async def test_a_case_that_would_outlast_the_solve_timeout_is_refused_naming_the_finest_step(
     tmp_path: Path,
 ) -> None:
-    """The mass-conserving skirt with the rings on its oil, at 0.5 deg: about 480 units
-    (4 skirt solves of 60 units a cycle, twice the cycles), past the default timeout of
-    300 s. Before, it was queued and stopped unfinished after 300 s of a worker's time
-    (measured: 104 s at 1 deg on a fast day)."""
+    """The mass-conserving skirt with the rings on its oil, at 0.5 deg: about 360 units
+    (3 skirt solves of 60 units a cycle, twice the cycles), past the default timeout of
+    300 s. Before, it was queued and could be stopped unfinished after 300 s of a
+    worker's time (measured: 66-104 s at 1 deg on a fast day)."""
     async with serving(_app(tmp_path)) as c:
         r = await c.post("/v1/cases", json=mc_case(0.5))
         assert r.status_code == 422, r.text
         problem = r.json()
         assert problem["type"] == "/problems/too-long"
         detail = problem["detail"]
-        assert "about 481 solve units" in detail
-        assert "skirt (mass-conserving, 4 solves with the rings on its oil), rings" in detail
+        assert "about 361 solve units" in detail
+        assert "skirt (mass-conserving, 3 solves with the rings on its oil), rings" in detail
         assert "longer than the solve timeout of 300 s (DESAXE_SOLVE_TIMEOUT_S)" in detail
-        assert "a crank_step_deg of at least 0.8 deg" in detail  # 240.3 units / 300 s
+        assert "a crank_step_deg of at least 0.6 deg" in detail  # 180.3 units / 300 s
         assert "skirt.rings_read_liner false" in detail
         assert "skirt.film 'reynolds'" in detail
         (error,) = problem["errors"]
         assert error["loc"] == ["body", "options", "crank_step_deg"]
         assert error["ctx"]["timeout_s"] == 300
-        assert error["ctx"]["finest_step_deg"] == pytest.approx(240.3 / 300)
+        assert error["ctx"]["finest_step_deg"] == pytest.approx(180.3 / 300)
         health = (await c.get("/health")).json()
         assert health["queued"] + health["running"] + health["solves"] == 0
         # at 1 deg it fits; so does 0.5 deg with the rings on their own oil

@@ -216,6 +216,10 @@ def test_the_rings_and_the_mass_conserving_skirt_share_the_liners_oil():
     rings = coupled.component_results["rings"]
     assert 2 <= rings.convergence["liner_rounds"] <= LINER_ROUNDS
     assert rings.convergence["liner_residual"] <= LINER_TOL
+    # the last round's skirt went on from where the round before it ended
+    skirt_conv = coupled.component_results["skirt"].convergence
+    assert skirt_conv["resumed"] == 1
+    assert skirt_conv["oil_balance_gap"] <= 1e-6
     alone = run_case(replace(case, options=replace(options, components=("rings",))))
     assert rings.power_loss > alone.component_results["rings"].power_loss
     down = coupled.series["piston_velocity"] > 0.0

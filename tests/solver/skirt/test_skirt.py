@@ -39,6 +39,7 @@ from solver.result import SERIES
 from solver.skirt import (
     PAPER_L4_SKIRT,
     SkirtGeometry,
+    SkirtMarch,
     SkirtNumerics,
     film_forces,
     mass_matrix,
@@ -482,6 +483,34 @@ def test_a_motion_that_varies_from_cycle_to_cycle_is_averaged_over_its_last_cycl
         solve_skirt(state, MASS_CONSERVING, replace(numerics, max_cycles=6, mean_tol=1e-9))
     with pytest.raises(InputError, match="average_cycles"):
         replace(numerics, average_cycles=2)
+
+
+@pytest.mark.slow
+def test_a_solve_given_where_the_last_one_ended_goes_on_from_there():
+    """A second mass-conserving solve given the first's :class:`SkirtMarch` starts from
+    its end (the lands' film, the liner's oil, the motion and its history) rather than
+    from rest: no warm-up, it says it resumed, it needs fewer cycles, its books close,
+    and it lands on the same periodic power (both end on the power's repeat test, to
+    ``power_tol``). A march of another grid is not taken up."""
+    state = crank_state(2000, "part", 0.0, 4.0)
+    numerics = replace(MC_NUMERICS, max_cycles=12, cycle_tol=1e-9, warmup_step_deg=8.0)
+    march = SkirtMarch()
+    first = solve_skirt(state, MASS_CONSERVING, numerics, march=march)
+    again = solve_skirt(state, MASS_CONSERVING, numerics, march=march)
+    assert first.convergence["warmup_cycles"] == 1
+    assert "resumed" not in first.convergence
+    assert again.convergence["warmup_cycles"] == 0
+    assert again.convergence["resumed"] == 1
+    assert again.convergence["cycles"] < first.convergence["cycles"]
+    assert again.convergence["steps"] < first.convergence["steps"]  # its own counters
+    assert again.convergence["oil_balance_gap"] <= 1e-6
+    assert again.convergence["oil_balance_strip"] <= 1e-6
+    # each has repeated its power to power_tol three times running
+    assert again.power_loss == pytest.approx(first.power_loss, rel=numerics.power_tol)
+    other = replace(numerics, n_axial=14)
+    fresh = solve_skirt(state, MASS_CONSERVING, other, march=march)
+    assert fresh.convergence["warmup_cycles"] == 1
+    assert "resumed" not in fresh.convergence
 
 
 def test_the_mass_conserving_film_takes_no_static_fill():
