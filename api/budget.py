@@ -4,19 +4,20 @@ A **solve unit** is about one second of one solver process on the development ma
 (a 2-core x86 box) on a slow day: one case costs the sum of its components' seconds per
 cycle at a 1 deg crank step, divided by its step (a 0.25 deg step is four times the
 work). The weights below are the slowest whole solve measured over 1000-6000 rpm at
-full and part load (paper engine, 0 mm, 1 deg, warm kernels; 2026-12-24, a fast day
-with a CI run beside it), doubled for a slow day, since this machine's speed drifts by
-about two between days, and rounded up:
+full and part load, on the fixed viscosities and on the engine's oil (5W-30; paper
+engine, 0 mm, 1 deg, warm kernels; 2026-12-24, a fast day with a CI run beside it),
+doubled for a slow day, since this machine's speed drifts by about two between days,
+and rounded up:
 
 =====================================  ============  =======
 component                               measured [s]  weight
 =====================================  ============  =======
 crank train                                    0.003     0.05
-skirt, Reynolds film                            0.69      1.5
+skirt, Reynolds film                            0.76      1.5
 skirt, Reynolds film, compliant lands           2.62      6
 skirt, mass-conserving film                  26-43        60
 rings                                           0.12      0.25
-bearings, finite differences                    0.21      0.5
+bearings, finite differences                    0.50      1
 bearings, mobility                              0.03      0.1
 =====================================  ============  =======
 
@@ -54,7 +55,7 @@ COMPLIANT_SKIRT_FACTOR = 4.0
 """A skirt with compliant lands (``land_stiffness_N_per_um``) against a rigid one."""
 LINER_SKIRT_SOLVES = 3.0
 """Skirt solves of a case whose rings read the mass-conserving skirt's liner oil."""
-COMPONENT_UNITS: dict[str, float] = {"rings": 0.25, "bearings": 0.5}
+COMPONENT_UNITS: dict[str, float] = {"rings": 0.25, "bearings": 1.0}
 """Units per cycle at 1 deg of the rings and of the bearings by finite differences."""
 MOBILITY_BEARINGS_UNITS = 0.1
 """The bearings by the mobility method, per cycle at 1 deg."""

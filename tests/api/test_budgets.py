@@ -81,7 +81,7 @@ async def test_the_issue_s_optimisation_is_refused_naming_estimate_limit_and_fix
         problem = r.json()
         assert problem["type"] == "/problems/over-budget"
         detail = problem["detail"]
-        assert "12148 solve units" in detail  # the estimate
+        assert "14788 solve units" in detail  # the estimate
         assert "1340 cases" in detail  # 20 x (26 + 40) + 20 fuel-share cases
         assert "7200" in detail  # the limit
         assert "DESAXE_MAX_REQUEST_COST" in detail
@@ -106,20 +106,20 @@ async def test_a_sweep_past_the_bound_is_refused_and_a_coarser_one_accepted(
             "max_evaluations": 10,
         }
 
-    # 15 cells + 3 x 10 search cases = 45 cases of 2.3 units per cycle at 1 deg
+    # 15 cells + 3 x 10 search cases = 45 cases of 2.8 units per cycle at 1 deg
     async with serving(_app(tmp_path, max_request_cost=150)) as c:
         r = await c.post("/v1/sweeps", json=sweep(0.5))
         assert r.status_code == 422, r.text
         detail = r.json()["detail"]
-        assert "the sweep would book about 207 solve units" in detail
+        assert "the sweep would book about 252 solve units" in detail
         assert "3 operating points x 5 offsets + 3 x 10 search evaluations = 45 cases" in detail
         assert "over the limit of 150 per request" in detail
         assert "coarser crank_step_deg" in detail
         assert nothing_queued(tmp_path) == (0, 0)
-        r = await c.post("/v1/sweeps", json=sweep(1.0))  # 103.5 units: within the bound
+        r = await c.post("/v1/sweeps", json=sweep(1.0))  # 126 units: within the bound
         assert r.status_code == 202, r.text
         assert r.json()["estimated_solves"] == 45
-        assert r.json()["estimated_cost"] == pytest.approx(103.5, abs=0.1)
+        assert r.json()["estimated_cost"] == pytest.approx(126.0, abs=0.1)
 
 
 async def test_the_estimate_is_stated_in_the_202_and_on_get(tmp_path: Path) -> None:
@@ -225,11 +225,11 @@ def test_the_estimates_by_hand() -> None:
     from api.budget import CRANK_TRAIN_UNITS, case_units, optimize_estimate, sweep_estimate
 
     assert case_units({"options": {"crank_step_deg": 1.0, "components": []}}) == CRANK_TRAIN_UNITS
-    assert case_units({"options": EVERYTHING}) == pytest.approx((0.05 + 1.5 + 0.25 + 0.5) / 0.25)
+    assert case_units({"options": EVERYTHING}) == pytest.approx((0.05 + 1.5 + 0.25 + 1) / 0.25)
     assert case_units({"options": MOBILITY}) == pytest.approx(0.15)
     est = optimize_estimate(the_issue_s_optimisation() | {"base": {"options": EVERYTHING}})
     assert est.solves == 20 * (26 + 40) + 20  # 540 queued at once on main, 800 to come
-    assert est.cost == pytest.approx(20 * 66 * 9.2 + 20 * 0.2)
+    assert est.cost == pytest.approx(20 * 66 * 11.2 + 20 * 0.2)
     sweep = {
         "base": {"options": MOBILITY},
         "crank_offsets_mm": [0.0],
