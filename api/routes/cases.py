@@ -120,7 +120,9 @@ async def create_case(
 ) -> CasePublic:
     """Submit a case: a cached one answers 200 at once, `?wait=S` blocks up to S seconds.
 
-    A new case is booked on the key's budget (`DESAXE_MAX_KEY_COST`): 429 past it."""
+    A new case is booked on the key's budget (`DESAXE_MAX_KEY_COST`): 429 past it; one
+    estimated to take longer than the solve timeout (`DESAXE_SOLVE_TIMEOUT_S`) is
+    refused, 422 `too-long`, naming the finest `crank_step_deg` that fits."""
     submission = await manager.submit(case, caller.key_id)
     record = submission.record
     response.headers["Location"] = f"/v1/cases/{record.job.id}"

@@ -193,7 +193,8 @@ async def create_sweep(
     """Solve `base` at every operating point and offset; each cell is an ordinary case.
 
     `estimated_solves` and `estimated_cost` (solve units) say what it books: past
-    `DESAXE_MAX_REQUEST_COST` 422, past the key's `DESAXE_MAX_KEY_COST` 429."""
+    `DESAXE_MAX_REQUEST_COST` 422, past the key's `DESAXE_MAX_KEY_COST` 429; a base
+    whose one case would outlast `DESAXE_SOLVE_TIMEOUT_S` 422 `too-long`."""
     sweep_id, how = await sweeps.submit_sweep(sweep, caller.key_id)
     view = await sweeps.sweep_view(sweep_id)
     _accepted(response, f"/v1/sweeps/{sweep_id}", how, view.status in TERMINAL)
@@ -406,7 +407,8 @@ async def create_optimize(
     """The single crank offset minimising the share-weighted loss of a duty cycle.
 
     `estimated_solves` and `estimated_cost` (solve units) say what it books: past
-    `DESAXE_MAX_REQUEST_COST` 422, past the key's `DESAXE_MAX_KEY_COST` 429."""
+    `DESAXE_MAX_REQUEST_COST` 422, past the key's `DESAXE_MAX_KEY_COST` 429; a base
+    whose one case would outlast `DESAXE_SOLVE_TIMEOUT_S` 422 `too-long`."""
     optimize_id, how = await sweeps.submit_optimize(optimize, caller.key_id)
     view = await sweeps.optimize_view(optimize_id)
     _accepted(response, f"/v1/optimize/{optimize_id}", how, view.status in TERMINAL)
