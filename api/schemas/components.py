@@ -242,8 +242,8 @@ class SkirtSchema(_Section):
         "when the cycle's friction power has repeated to 1e-3 three times running, or "
         "else as the mean of the last 8 cycles once that mean is good to 0.5 % (the "
         "convergence section says so); its power moves by 0.1-1.7 % with each halving "
-        "of the crank step from 2 deg, and at full load 1 deg is about 2 % below "
-        "0.25 deg)",
+        "of the crank step from 2 deg, and on its default grid at 1 deg it is about 7 % "
+        "low at full load and 8 % high at part load against finer numerics)",
     )
     lower_liner_film_um: Annotated[float, SI("lubricant.lower_liner_film", 1e-6)] = Field(
         _default_of(_SKIRT, "lubricant.lower_liner_film", 1e-6),
