@@ -439,9 +439,9 @@ class JobManager:
             hit = await self._cached(job_id)
             if hit is not None:
                 return Submission(hit, hit=True)
-            check_duration(request, self._timeout_s)
             cost = case_units(request) if holder is None else 0.0
-            if holder is None:
+            if holder is None:  # a sweep's or an optimisation's run was checked as a whole
+                check_duration(request, self._timeout_s)
                 self.check_budget(creator, cost)
             record = await self._enqueue(job_id, request, creator)
             entry = self._inflight.get(job_id)
