@@ -228,7 +228,9 @@ class TooLong(Exception):
         self.finest_step_deg = cycle_units(case) / timeout_s
         fixes = [f"a crank_step_deg of at least {self.finest_step_deg:.2g} deg"]
         if _coupled(case):
-            fixes.append("skirt.rings_read_liner false (one skirt solve, not about four)")
+            fixes.append(
+                f"skirt.rings_read_liner false (one skirt solve, not {LINER_SKIRT_SOLVES:g})"
+            )
         if _film(case) == "mass_conserving":
             fixes.append("skirt.film 'reynolds' (about 40 times faster)")
         if _compliant(case):

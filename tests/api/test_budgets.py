@@ -290,7 +290,7 @@ async def test_a_case_that_would_outlast_the_solve_timeout_is_refused_naming_the
         assert "skirt (mass-conserving, 3 solves with the rings on its oil), rings" in detail
         assert "longer than the solve timeout of 300 s (DESAXE_SOLVE_TIMEOUT_S)" in detail
         assert "a crank_step_deg of at least 0.6 deg" in detail  # 180.3 units / 300 s
-        assert "skirt.rings_read_liner false" in detail
+        assert "skirt.rings_read_liner false (one skirt solve, not 3)" in detail
         assert "skirt.film 'reynolds'" in detail
         (error,) = problem["errors"]
         assert error["loc"] == ["body", "options", "crank_step_deg"]
