@@ -669,9 +669,29 @@ leakage through the two side faces, and the rate of change of the column's store
 oil, each per unit time [m^3/s]."""
 
 
+SKIRT_LIMITER_EPS2 = 1e-6
+"""``eps^2`` of :func:`_sk_van_albada`: differences of the fraction below about 1e-3
+are taken centrally rather than limited [-]."""
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def _sk_van_albada(d_up, d_down):
+    """Van Albada's limited slope, in two parts: ``s = a d_up + b`` with ``a = (d_down^2
+    + eps^2)/D``, ``b = (d_up^2 + eps^2) d_down/D``, ``D = d_up^2 + d_down^2 + 2 eps^2``
+    (van Albada, van Leer & Roberts 1982), of a face's upwind and downwind differences
+    of the fraction; the face carries ``theta_up + s/2``. Second order where the
+    fraction is smooth (``s = d`` for equal differences), zero for equal and opposite
+    ones, and smooth in both (the motion's Newton iteration sees no kink, where a
+    switching limiter's made it cycle on coarse grids). Returns ``(a, b)``."""
+    den = d_up * d_up + d_down * d_down + 2.0 * SKIRT_LIMITER_EPS2
+    return (d_down * d_down + SKIRT_LIMITER_EPS2) / den, (
+        d_up * d_up + SKIRT_LIMITER_EPS2
+    ) * d_down / den
+
+
 @njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
 def _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, inv_dt,
-                 speed, c_in, wx, wz, omega, theta_only):  # fmt: skip
+                 speed, c_in, wx, wz, omega, theta_only, limited):  # fmt: skip
     """One Gauss-Seidel sweep of the mass-conserving film, along the liner's motion
     (upwind first, so a partly filled zone is transported in one sweep), over-relaxed
     on the full nodes. Node ``(i, j)``: ``aP p - nb + cown theta - cin + store (theta
@@ -680,8 +700,12 @@ def _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, in
     ``store`` its area over ``dt``; full (``theta = 1``) where that gives ``p > 0``,
     else ``p = 0`` and ``theta`` from it (at most 1). With ``theta_only`` the
     pressures stay and only the partly filled nodes' fractions are brought to their
-    equations. Returns the largest pressure and fraction updates and the largest
-    pressure."""
+    equations. With ``limited`` each interior face carries van Albada's limited face
+    fraction (:func:`_sk_van_albada`) instead of its upwind node's, taken from the
+    present fractions with the part in the node's own upwind difference kept in its
+    equation: that stays linear with a positive diagonal, and the fixed point is the
+    limited scheme's. Returns the largest pressure and fraction updates and the
+    largest pressure."""
     nx, nz = p.shape
     u2 = 0.5 * speed
     dmax = 0.0
@@ -702,13 +726,33 @@ def _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, in
             else:
                 cown = 0.0
                 cin = 0.0
+            if limited and u2 != 0.0:
+                # the interior faces; the inlet face carries the liner's film, the
+                # trailing face its upwind node's (the edge node's fraction is a copy),
+                # and the inlet edge's fraction is the liner's fill
+                uw = abs(u2) * w
+                if u2 > 0.0:
+                    jm, jmm, jp, c_out, c_up = j - 1, j - 2, j + 1, content[i, j], content[i, j - 1]
+                    has_out, has_in = j <= nz - 3, j >= 2
+                else:
+                    jm, jmm, jp, c_out, c_up = j + 1, j + 2, j - 1, content[i, j - 1], content[i, j]
+                    has_out, has_in = j >= 2, j <= nz - 3
+                if has_out:  # out: theta_j + (a (theta_j - theta_jm) + b)/2
+                    sa, sb = _sk_van_albada(th[i, j] - th[i, jm], th[i, jp] - th[i, j])
+                    k = 0.5 * uw * c_out * sa
+                    cown += k
+                    cin += k * th[i, jm] - 0.5 * uw * c_out * sb
+                if has_in:  # in: theta_jm + s/2
+                    d_up = th[i, jm] - th[i, jmm]
+                    sa, sb = _sk_van_albada(d_up, th[i, j] - th[i, jm])
+                    cin += 0.5 * uw * c_up * (sa * d_up + sb)
             store = w * wz[j] * inv_dt
             old_store = store * th_old[i, j] * ht_old[i, j]
             denom = cown + store * ht[i, j]
             if theta_only:
                 if p[i, j] > 0.0:
                     continue
-                t = min((nb + cin + old_store) / denom, 1.0)
+                t = min(max((nb + cin + old_store) / denom, 0.0), 1.0)
                 tmax = max(tmax, abs(t - th[i, j]))
                 th[i, j] = t
                 continue
@@ -721,7 +765,7 @@ def _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, in
                 t = 1.0
             else:
                 pn = 0.0
-                t = min((nb + cin + old_store) / denom, 1.0)
+                t = min(max((nb + cin + old_store) / denom, 0.0), 1.0)
             dmax = max(dmax, abs(pn - p[i, j]))
             tmax = max(tmax, abs(t - th[i, j]))
             pmax = max(pmax, pn)
@@ -775,15 +819,16 @@ def skirt_mc_flows(p, th, axm, axp, azm, azp, content, ht, th_old, ht_old, inv_d
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, inv_dt,
                    speed, h_in, wx, wz, omega, rtol, theta_tol, max_sweeps, check_every,
-                   flows):  # fmt: skip
+                   flows, limited):  # fmt: skip
     """The mass-conserving film of one land in place (``p``, ``th`` hold the start):
     couplings and ``1/aP`` of :func:`skirt_film` (its edges prescribed, ``p = 0``),
     the full film's z-face content ``content``, the mean gap ``ht`` now and
     ``ht_old``, ``th_old`` at the last step, ``1/dt``, the liner speed ``speed`` and
     the liner's film ``h_in`` ahead of each column's leading edge. Sweeps
     (:func:`_sk_mc_sweep`) until the pressure error estimated as
-    :func:`psor_converged` is at most ``rtol`` of the peak and the fractions move by
-    at most ``theta_tol``; then one fraction-only sweep, and the flows
+    :func:`psor_converged` is at most ``rtol`` of the peak and the fractions' error
+    (their change, carried on at its rate of decrease) is at most ``theta_tol``; then
+    one fraction-only sweep, and the flows
     (:func:`skirt_mc_flows`). Returns ``(sweeps, estimated_error_over_pmax, status)``.
     """
     nx, nz = p.shape
@@ -798,13 +843,14 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
         p[0, j] = p[nx - 1, j] = 0.0
     hist_prev = -1.0
     hist_curr = -1.0
+    t_prev = -1.0
     last_rel = 0.0
     status = MAX_ITER
     sweeps = max_sweeps
     for it in range(max_sweeps):
         dmax, tmax, pmax = _sk_mc_sweep(
             p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, inv_dt, speed,
-            c_in, wx, wz, omega, False,
+            c_in, wx, wz, omega, False, limited,
         )  # fmt: skip
         if not (math.isfinite(dmax) and math.isfinite(tmax)):
             return it + 1, last_rel, SINGULAR
@@ -815,12 +861,21 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
         done, rel = psor_converged(hist_prev, hist_curr, dmax, pmax, rtol, 0.0, check_every)
         if rel >= 0.0:
             last_rel = rel
-        if done and tmax <= theta_tol:
+        # the fractions' error, not their last change, where they converge steadily: a
+        # slow sweep (the limited faces' downwind coupling) changes them by far less
+        # than it leaves; where they do not, their last change (and a change at round-off
+        # is done whatever its rate)
+        t_err = tmax if tmax > 1e-3 * theta_tol else 0.0
+        if 0.0 < t_err and tmax < t_prev:
+            rate = (tmax / t_prev) ** (1.0 / check_every)
+            t_err = tmax * rate / (1.0 - rate)
+        t_prev = tmax
+        if done and t_err <= theta_tol:
             status = OK
             sweeps = it + 1
             break
     _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, inv_dt, speed,
-                 c_in, wx, wz, omega, True)  # fmt: skip
+                 c_in, wx, wz, omega, True, limited)  # fmt: skip
     for i in range(nx):  # the edges: the trailing one carries its upwind neighbour's fill
         th[i, nz - 1 - j_edge] = th[i, nz - 2 if j_edge == 0 else 1]
     for j in range(nz):
@@ -833,10 +888,11 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
 
 def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, inv_dt,
                        speed, h_in, wx, wz, omega, rtol, theta_tol, max_sweeps, check_every,
-                       flows):  # fmt: skip
+                       flows, limited):  # fmt: skip
     """Reference of :func:`skirt_mc_solve`: the same complementarity, solved by a plain
     projected Gauss-Seidel in Python on the residual written flux by flux (no shared
-    node helper), to a fixed tight tolerance."""
+    node helper), to a fixed tight tolerance; the limited face fraction written out
+    as van Albada's slope in one piece."""
     nx, nz = p.shape
     u2 = 0.5 * speed
     j_in = 0 if speed >= 0.0 else nz - 2
@@ -854,6 +910,23 @@ def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_o
         up = jf if speed > 0.0 else jf + 1
         return u2 * content[i, jf] * th[i, up] * wx[i]
 
+    def face_step(i, jf):  # the limited face fraction's step from its upwind node's
+        if not limited or u2 == 0.0:
+            return 0.0
+        up, upup, down = (jf, jf - 1, jf + 1) if speed > 0.0 else (jf + 1, jf + 2, jf)
+        if min(up, down) < 1 or max(up, down) > nz - 2:  # the inlet and trailing faces
+            return 0.0
+        d_up, d_down = th[i, up] - th[i, upup], th[i, down] - th[i, up]
+        eps2 = SKIRT_LIMITER_EPS2
+        slope = (d_up * (d_down**2 + eps2) + d_down * (d_up**2 + eps2)) / (
+            d_up**2 + d_down**2 + 2.0 * eps2
+        )
+        return 0.5 * slope
+
+    def corrections(i, j):  # the limited part of the node's net outflow, held
+        return u2 * wx[i] * (content[i, j] * face_step(i, j)
+                             - content[i, j - 1] * face_step(i, j - 1))  # fmt: skip
+
     sweeps = 0
     while sweeps < max_sweeps:
         sweeps += 1
@@ -864,8 +937,9 @@ def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_o
                 nb = (axm[i, j] * p[i - 1, j] + axp[i, j] * p[i + 1, j]
                       + azm[i, j] * p[i, j - 1] + azp[i, j] * p[i, j + 1])  # fmt: skip
                 keep = th[i, j]
+                corr = corrections(i, j)
                 th[i, j] = 1.0
-                net = face_flux(i, j) - face_flux(i, j - 1)  # outflow with theta = 1
+                net = face_flux(i, j) - face_flux(i, j - 1) + corr  # outflow, theta = 1
                 pstar = (nb - net - a * (ht[i, j] - th_old[i, j] * ht_old[i, j])) * iap[i, j]
                 if pstar > 0.0:
                     change = max(change, abs(pstar - p[i, j]) / max(abs(pstar), 1e-300))
@@ -876,8 +950,8 @@ def skirt_mc_solve_ref(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_o
                 c0 = face_flux(i, j) - face_flux(i, j - 1)  # the flows with theta = 0
                 th[i, j] = 1.0
                 c1 = face_flux(i, j) - face_flux(i, j - 1) - c0
-                t = (nb - c0 + a * th_old[i, j] * ht_old[i, j]) / (c1 + a * ht[i, j])
-                th[i, j] = min(t, 1.0)
+                t = (nb - c0 - corr + a * th_old[i, j] * ht_old[i, j]) / (c1 + a * ht[i, j])
+                th[i, j] = min(max(t, 0.0), 1.0)
                 change = max(change, abs(th[i, j] - keep))
         if change < 1e-13:
             break

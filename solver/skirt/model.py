@@ -407,6 +407,17 @@ class SkirtNumerics:
         part load its motion varied from cycle to cycle and its power by 2-3.5 % a
         step halving, where backward Euler repeats and moves by 0.1 %
         (docs/validation.md, The skirt's oil supply)
+    content_flux : the mass-conserving film's Couette flux through the faces inside a
+        land: ``"limited"`` carries van Albada's limited face fraction (second order
+        where the fraction is smooth, as in a ruptured film, and smooth in it, so the
+        motion's Newton iteration sees no kink; the inlet and trailing faces stay
+        upwind), ``"upwind"`` its upwind node's (first order). The skirt alone at 2000
+        rpm, 0 mm, refined in step and grid together from 2 deg and 24 x 20 to 0.25 deg
+        and 24 x 160: full load +4.9, +2.7, +0.2 % (upwind +3.3, +4.0, +1.6 %), part
+        load +0.2, -6.1, -0.1 %; at the defaults 2.8 % under the limit at full load
+        where upwind is 5.4 %, and at part load 6.6 % over it (upwind 7.4 %), an
+        under-resolved rub late in compression that a 0.5 deg step mostly resolves
+        (docs/validation.md, The mass-conserving film on finer grids)
     warmup_step_deg : crank step of a first pass over the cycle from rest, before the
         cycles that are compared [deg]; skipped unless at least twice the case's
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
@@ -444,6 +455,7 @@ class SkirtNumerics:
     reynolds_rtol: float = 1e-5
     refresh_ratio: float = 1.25
     scheme: Literal["bdf2", "euler"] | None = None
+    content_flux: Literal["limited", "upwind"] = "limited"
     warmup_step_deg: float = 4.0
     warmup_tail_deg: float = 180.0
     power_tol: float = 1e-3
@@ -463,6 +475,8 @@ class SkirtNumerics:
             raise InputError("skirt.max_cycles", self.max_cycles, ">= 2")
         if self.scheme not in ("bdf2", "euler", None):
             raise InputError("skirt.scheme", self.scheme, "bdf2 | euler | None")
+        if self.content_flux not in ("limited", "upwind"):
+            raise InputError("skirt.content_flux", self.content_flux, "limited | upwind")
         if not self.refresh_ratio > 1.0:
             raise InputError("skirt.refresh_ratio", self.refresh_ratio, "> 1")
         for name in ("warmup_step_deg", "warmup_tail_deg"):
@@ -683,6 +697,7 @@ class _Land:
         self.wz = np.array(self.grid.z.widths)
         self.farm = side * g.radius * self.cos + cp  # arm of an axial force about the pin
         self.rtol = numerics.reynolds_rtol
+        self.limited = numerics.content_flux == "limited"
         self.omega = sor_omega(nx, nz)
         self.timer = timer
         self.last: _Eval | None = None
@@ -1011,6 +1026,7 @@ class _Land:
             p, theta, st[0], st[1], st[2], st[3], st[4], out.content, out.ht,
             self.theta_old, self.ht_old, inv_dt, out.speed, self.h_in, self.wx, self.wz,
             self.omega, self.tolerance(p_ref), _THETA_TOL, _MAX_SWEEPS, _CHECK_EVERY, flows,
+            self.limited,
         )  # fmt: skip
         if status != OK:
             raise rey.ConvergenceError(

@@ -335,27 +335,28 @@ def _wedge(nx=7, nz=41, h_top=20e-6, h_bottom=10e-6, eta=0.01):
 
 
 def _mc(solve, h, content, st, wx, wz, speed, h_in, th_old=None, h_old=None, inv_dt=0.0,
-        rtol=1e-10):  # fmt: skip
+        rtol=1e-10, limited=False):  # fmt: skip
     nx = h.shape[0]
     p, th = np.zeros(h.shape), np.ones(h.shape)
     flows = np.zeros((kern.SKIRT_FLOWS, nx))
     th_old = np.ones(h.shape) if th_old is None else th_old
     h_old = h if h_old is None else h_old
     status = solve(p, th, *st, content, h, th_old, h_old, inv_dt, speed, np.full(nx, h_in),
-                   wx, wz, 1.7, rtol, 1e-12, 100_000, 5, flows)[-1]  # fmt: skip
+                   wx, wz, 1.7, rtol, 1e-12, 100_000, 5, flows, limited)[-1]  # fmt: skip
     assert status == kern.OK
     return p, th, flows
 
 
+@pytest.mark.parametrize("limited", [False, True])
 @pytest.mark.parametrize("speed", [5.0, -5.0])
 @pytest.mark.parametrize("h_in", [1.0, 3e-6])
-def test_the_mass_conserving_film_equals_its_reference(speed, h_in):
+def test_the_mass_conserving_film_equals_its_reference(speed, h_in, limited):
     h, content, st, wx, wz = _wedge(nz=21)
     # a step from a partly filled, wider gap: storage, filling and transport at once
     th_old = np.linspace(0.3, 1.0, h.size).reshape(h.shape)
     args = (h, content, st, wx, wz, speed, h_in, th_old, 1.1 * h, 2e3)
-    p, th, flows = _mc(kern.skirt_mc_solve, *args)
-    p_ref, th_ref, flows_ref = _mc(kern.skirt_mc_solve_ref, *args)
+    p, th, flows = _mc(kern.skirt_mc_solve, *args, limited=limited)
+    p_ref, th_ref, flows_ref = _mc(kern.skirt_mc_solve_ref, *args, limited=limited)
     scale = max(p_ref.max(), 1.0)
     np.testing.assert_allclose(p, p_ref, rtol=0, atol=1e-7 * scale)
     np.testing.assert_allclose(th, th_ref, rtol=0, atol=1e-8)
@@ -387,18 +388,61 @@ def test_a_starved_uniform_gap_carries_its_inlet_fill():
         np.testing.assert_allclose(flows[2], flows[0], rtol=1e-12)  # out = in
 
 
+@pytest.mark.parametrize("limited", [False, True])
 @pytest.mark.parametrize("speed", [5.0, -5.0, 0.0])
-def test_the_mass_conserving_film_conserves_oil(speed):
+def test_the_mass_conserving_film_conserves_oil(speed, limited):
     """What comes in at the leading edge leaves at the trailing edge, at the sides,
     back out of the inlet or stays: to 1e-12 of the inflow (of the storage when the
-    liner stands), whatever the state."""
+    liner stands), whatever the state and whichever face fraction."""
     h, content, st, wx, wz = _wedge()
     th_old = np.linspace(0.2, 1.0, h.size).reshape(h.shape)
     _, _, flows = _mc(kern.skirt_mc_solve, h, content, st, wx, wz, speed, 4e-6, th_old,
-                      1.3 * h, 5e3)  # fmt: skip
+                      1.3 * h, 5e3, limited=limited)  # fmt: skip
     inflow, back, out, side, storage = flows.sum(axis=1)
     scale = max(inflow, abs(storage))
     assert abs(inflow - back - out - side - storage) <= 1e-12 * scale
+
+
+@pytest.mark.parametrize(("limited", "order"), [(False, 1.0), (True, 2.0)])
+@pytest.mark.parametrize("speed", [5.0, -5.0])
+def test_a_ruptured_film_carries_its_fill_to_the_order_of_its_faces(speed, limited, order):
+    """A starved gap opening along the sliding builds no pressure and carries the
+    liner's oil through: the fill is ``2 h_in / h(z)`` (the Couette flux ``U h theta /
+    2`` the same at every height). Upwind faces take it to first order in the node
+    spacing, van Albada's limited faces to second: the slope of the mean error over the
+    land's nodes, over two halvings, within 0.2 of the order (measured: 0.98, 0.99 and
+    1.91, 1.94). The mean, because the trailing face stays upwind (its downwind node
+    is the edge): the last node's error is first order, its share of the mean the
+    spacing."""
+    h_in, errors = 3e-6, []
+    for nz in (21, 41, 81):
+        up, down = (10e-6, 20e-6) if speed > 0.0 else (20e-6, 10e-6)
+        h, content, st, wx, wz = _wedge(nz=nz, h_top=up, h_bottom=down)
+        p, th, _ = _mc(kern.skirt_mc_solve, h, content, st, wx, wz, speed, h_in,
+                       limited=limited)  # fmt: skip
+        assert p.max() == 0.0
+        errors.append(np.abs(th[3, 1:-1] - 2.0 * h_in / h[3, 1:-1]).mean())
+    slopes = -np.diff(np.log(errors)) / np.log(2.0)
+    np.testing.assert_allclose(slopes, order, atol=0.2)
+
+
+@pytest.mark.parametrize("limited", [False, True])
+@pytest.mark.parametrize("speed", [5.0, -5.0])
+def test_a_ragged_fill_carried_far_in_one_step_converges_and_conserves(speed, limited):
+    """A step in which the liner carries the oil 40 node spacings (``|U|/2 dt / dz``,
+    far past the Courant number of one that an explicit scheme would need), from a
+    fill that jumps between 0.2 and 0.8 every few nodes (the limiter switching at
+    every jump): the sweeps converge, the fraction stays in [0, 1] and the books close
+    to 1e-11 of the inflow (measured: 1e-12 and below)."""
+    h, content, st, wx, wz = _wedge(nz=81, h_top=20e-6, h_bottom=8e-6)
+    z = np.linspace(0.0, 1.0, h.shape[1])
+    th_old = np.tile(0.2 + 0.6 * (np.sin(12.0 * np.pi * z) > 0.0), (h.shape[0], 1))
+    _, th, flows = _mc(kern.skirt_mc_solve, h, content, st, wx, wz, speed, 2e-6, th_old,
+                       1.2 * h, 250.0, limited=limited)  # fmt: skip
+    assert th.min() >= 0.0
+    assert th.max() <= 1.0
+    inflow, back, out, side, storage = flows.sum(axis=1)
+    assert abs(inflow - back - out - side - storage) <= 1e-11 * max(inflow, abs(storage))
 
 
 def test_a_film_on_given_face_viscosities_equals_the_reference_and_its_own_step():
