@@ -826,9 +826,8 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
     ``ht_old``, ``th_old`` at the last step, ``1/dt``, the liner speed ``speed`` and
     the liner's film ``h_in`` ahead of each column's leading edge. Sweeps
     (:func:`_sk_mc_sweep`) until the pressure error estimated as
-    :func:`psor_converged` is at most ``rtol`` of the peak and the fractions' error
-    (their change, carried on at its rate of decrease) is at most ``theta_tol``; then
-    one fraction-only sweep, and the flows
+    :func:`psor_converged` is at most ``rtol`` of the peak and the fractions move by
+    at most ``theta_tol``; then one fraction-only sweep, and the flows
     (:func:`skirt_mc_flows`). Returns ``(sweeps, estimated_error_over_pmax, status)``.
     """
     nx, nz = p.shape
@@ -843,7 +842,6 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
         p[0, j] = p[nx - 1, j] = 0.0
     hist_prev = -1.0
     hist_curr = -1.0
-    t_prev = -1.0
     last_rel = 0.0
     status = MAX_ITER
     sweeps = max_sweeps
@@ -861,16 +859,7 @@ def skirt_mc_solve(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, 
         done, rel = psor_converged(hist_prev, hist_curr, dmax, pmax, rtol, 0.0, check_every)
         if rel >= 0.0:
             last_rel = rel
-        # the fractions' error, not their last change, where they converge steadily: a
-        # slow sweep (the limited faces' downwind coupling) changes them by far less
-        # than it leaves; where they do not, their last change (and a change at round-off
-        # is done whatever its rate)
-        t_err = tmax if tmax > 1e-3 * theta_tol else 0.0
-        if 0.0 < t_err and tmax < t_prev:
-            rate = (tmax / t_prev) ** (1.0 / check_every)
-            t_err = tmax * rate / (1.0 - rate)
-        t_prev = tmax
-        if done and t_err <= theta_tol:
+        if done and tmax <= theta_tol:
             status = OK
             sweeps = it + 1
             break
