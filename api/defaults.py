@@ -210,12 +210,12 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "in 20-43 s at 1 deg, a case with the rings 1.6-2.4 times that, as they share "
         "its liner oil), whose path can alternate over part of the cycle, so its cycles also "
         "end when its power repeats to 1e-3 three times running, or else as the mean of "
-        "its last 8 cycles once that mean is good to 0.5 %, and whose power, its content "
-        "carried to second order since 0.7.8, settles to 0.2 % by 0.5 deg and 24 x 80 "
-        "nodes: at the defaults (1 deg, 24 x 40) it is about 3 % low at full load and 7 % "
-        "high at part load, at a 0.5 deg step within 1 and 3 % (docs/validation.md, The "
-        "skirt's oil supply: the mass-conserving film; The mass-conserving film on finer "
-        "grids)",
+        "its last 8 cycles once that mean is good to 0.5 %, and whose power moves by "
+        "2-4 % with each refinement of step and grid together down to 0.5 deg and 24 x 80 "
+        "nodes, 1.6-1.8 % beyond: at the defaults it is about 5 % low at full load and 7 % "
+        "high at part load, against limits that a second-order content flux of the solver "
+        "library (0.7.8) reaches to 0.2 % (docs/validation.md, The skirt's oil supply: the "
+        "mass-conserving film; The mass-conserving film on finer grids)",
     ),
     Default(
         "skirt.lower_liner_film",

@@ -417,7 +417,10 @@ class SkirtNumerics:
         load +0.2, -6.1, -0.1 %; at the defaults 2.8 % under the limit at full load
         where upwind is 5.4 %, and at part load 6.6 % over it (upwind 7.4 %), an
         under-resolved rub late in compression that a 0.5 deg step mostly resolves
-        (docs/validation.md, The mass-conserving film on finer grids)
+        (docs/validation.md, The mass-conserving film on finer grids). Not the default:
+        with the rings in the case at 1000 rpm part load the motion's Newton iteration
+        stalls on it in the 4 deg warm-up (2.8e-5 C against 5e-6 C), as it does on
+        coarse grids, and it costs about 1.5 times upwind's time
     warmup_step_deg : crank step of a first pass over the cycle from rest, before the
         cycles that are compared [deg]; skipped unless at least twice the case's
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
@@ -455,7 +458,7 @@ class SkirtNumerics:
     reynolds_rtol: float = 1e-5
     refresh_ratio: float = 1.25
     scheme: Literal["bdf2", "euler"] | None = None
-    content_flux: Literal["limited", "upwind"] = "limited"
+    content_flux: Literal["limited", "upwind"] = "upwind"
     warmup_step_deg: float = 4.0
     warmup_tail_deg: float = 180.0
     power_tol: float = 1e-3

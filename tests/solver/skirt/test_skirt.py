@@ -513,6 +513,23 @@ def test_a_solve_given_where_the_last_one_ended_goes_on_from_there():
     assert "resumed" not in fresh.convergence
 
 
+def test_limited_faces_take_back_the_oil_the_upwind_film_smears_and_close_their_books():
+    """``content_flux="limited"`` (van Albada's face fraction): at full load the upwind
+    film's first-order transport smears the partly filled films and loses too little
+    (2000 rpm, 0 mm: 5.4 % under the limit at the defaults, docs/validation.md); on a
+    coarse grid the limited faces lose more (measured: 19.86 against 17.82 W on 12 x 20
+    nodes at 2 deg) and their oil books close as the upwind film's do."""
+    state = crank_state(2000, "full", 0.0, 2.0)
+    coarse = replace(MC_NUMERICS, n_circumferential=12, n_axial=20)
+    upwind = solve_skirt(state, MASS_CONSERVING, coarse)
+    limited = solve_skirt(state, MASS_CONSERVING, replace(coarse, content_flux="limited"))
+    assert limited.power_loss > 1.05 * upwind.power_loss
+    assert limited.convergence["oil_balance_gap"] <= 1e-6
+    assert limited.convergence["oil_balance_strip"] <= 1e-6
+    with pytest.raises(InputError, match="content_flux"):
+        SkirtNumerics(content_flux="central")  # type: ignore[arg-type]
+
+
 def test_the_mass_conserving_film_takes_no_static_fill():
     with pytest.raises(InputError, match="oil_film"):
         with_changes(PAPER_L4_SKIRT, film="mass_conserving", oil_film=4e-6)
