@@ -417,10 +417,11 @@ class SkirtNumerics:
         load +0.2, -6.1, -0.1 %; at the defaults 2.8 % under the limit at full load
         where upwind is 5.4 %, and at part load 6.6 % over it (upwind 7.4 %), an
         under-resolved rub late in compression that a 0.5 deg step mostly resolves
-        (docs/validation.md, The mass-conserving film on finer grids). Not the default:
-        with the rings in the case at 1000 rpm part load the motion's Newton iteration
-        stalls on it in the 4 deg warm-up (2.8e-5 C against 5e-6 C), as it does on
-        coarse grids, and it costs about 1.5 times upwind's time
+        (docs/validation.md, The mass-conserving film on finer grids). The warm-up's
+        coarse pass runs on upwind faces: with the rings in the case at 1000 rpm part
+        load the motion's Newton iteration stalled on limited ones there (2.8e-5 C
+        against 5e-6 C). Not the default: it costs 1.3-1.7 times upwind's time, and its
+        Newton iteration needs more substeps on coarse grids
     warmup_step_deg : crank step of a first pass over the cycle from rest, before the
         cycles that are compared [deg]; skipped unless at least twice the case's
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
@@ -1748,7 +1749,14 @@ def solve_skirt(
     if resumed is None and stride >= 2 and n - tail >= 4 * stride:
         # every stride-th instant, ending where the tail at the case's step begins
         idx = np.arange((n - tail - 1) % stride, n - tail, stride)
+        # the coarse pass on upwind faces: it only finds a start, and on the limited
+        # faces its Newton iteration can stall (1000 rpm part load with the rings)
+        keep = [land.limited for land in model.lands]
+        for land in model.lands:
+            land.limited = False
         marcher.cycle(crank[idx], loads[:, idx], stride * dt, 0)
+        for land, k in zip(model.lands, keep, strict=True):
+            land.limited = k
         marcher.restart()
         tail_tr = marcher.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
         warmup = 1
