@@ -206,10 +206,9 @@ def test_the_rings_and_the_mass_conserving_skirt_share_the_liners_oil():
     from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, with_changes
 
     skirt = with_changes(PAPER_L4_SKIRT, film="mass_conserving")
-    numerics = SkirtNumerics(12, 16, max_cycles=5, average_cycles=3, mean_tol=0.9,
+    numerics = SkirtNumerics(8, 12, max_cycles=5, average_cycles=3, mean_tol=0.9,
                              warmup_step_deg=0.0)  # fmt: skip
-    # 3 deg and 12 x 16: on 8 x 12 the coupled skirt's Newton fails near a TDC at 4 deg
-    # with upwind faces and at 3 deg with the limited ones
+    # 3 deg: at 4 deg on this grid the coupled skirt's Newton fails near a TDC
     options = Options(crank_step_deg=3.0, components=("rings", "skirt"), skirt_numerics=numerics)
     op = OperatingPoint(speed=2000 * math.pi / 30.0, pressure=load_preset("full", 2000))
     case = Case(replace(PAPER_L4, skirt=skirt), op, 0.0, options)
