@@ -657,11 +657,12 @@ def skirt_psor_ref(p, axm, axp, azm, azp, iap, b, omega, rtol, atol, max_sweeps,
 # Jai & Buscaglia 2009 do for transient lubrication): besides the pressure a film
 # fraction ``theta`` per node, carried from step to step. A node is either full
 # (``p >= 0, theta = 1``) or partly filled (``p = 0, theta <= 1``); the Couette flux
-# of a z-face carries ``U/2 C theta`` of its upwind node (``C`` the full film's face
-# content ``h_T + sigma phi_s``, so a full film is the central scheme of
-# ``skirt_film``), the storage is ``theta h_T`` in backward Euler. The liner brings
-# the film ``h_in`` of each column to the leading edge, ``U h_in``: the inlet face
-# takes at most its full content, ``min(C, 2 h_in)``.
+# of a z-face carries ``U/2 C theta`` of its upwind node, or with ``limited`` van
+# Albada's face fraction (``C`` the full film's face content ``h_T + sigma phi_s``, so
+# a full film is the central scheme of ``skirt_film`` either way), the storage is
+# ``theta h_T`` in backward Euler. The liner brings the film ``h_in`` of each column
+# to the leading edge, ``U h_in``: the inlet face takes at most its full content,
+# ``min(C, 2 h_in)``.
 SKIRT_FLOWS = 5
 """Rows of the per-column flows of :func:`skirt_mc_solve`: Couette inflow through the
 inlet face, pressure backflow out through it, outflow through the trailing face,
@@ -682,7 +683,7 @@ def _sk_van_albada(d_up, d_down):
     of the fraction; the face carries ``theta_up + s/2``. Second order where the
     fraction is smooth (``s = d`` for equal differences), zero for equal and opposite
     ones, and smooth in both (the motion's Newton iteration sees no kink, where a
-    switching limiter's made it cycle on coarse grids). Returns ``(a, b)``."""
+    switching limiter's made it stall on coarse grids). Returns ``(a, b)``."""
     den = d_up * d_up + d_down * d_down + 2.0 * SKIRT_LIMITER_EPS2
     return (d_down * d_down + SKIRT_LIMITER_EPS2) / den, (
         d_up * d_up + SKIRT_LIMITER_EPS2
@@ -765,6 +766,9 @@ def _sk_mc_sweep(p, th, axm, axp, azm, azp, iap, content, ht, th_old, ht_old, in
                 t = 1.0
             else:
                 pn = 0.0
+                # at least 0: a no-op on upwind faces (every term is >= 0); were the
+                # limited faces' outflow ever to exceed what a node holds, the clamp
+                # would show in the column's books (skirt_mc_flows), not pass unseen
                 t = min(max((nb + cin + old_store) / denom, 0.0), 1.0)
             dmax = max(dmax, abs(pn - p[i, j]))
             tmax = max(tmax, abs(t - th[i, j]))
