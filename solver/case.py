@@ -40,7 +40,7 @@ from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import PAPER_L4_RINGS, rings_component
 from solver.skirt import SkirtMarch, skirt_component
 
-SOLVER_VERSION = "0.7.8"
+SOLVER_VERSION = "0.7.9"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]

@@ -357,14 +357,6 @@ class SkirtParams:
     surfaces: SkirtSurfaces
     lubricant: Lubricant
 
-    def __post_init__(self) -> None:
-        if self.geometry.land_stiffness is not None and self.lubricant.mass_conserving:
-            raise InputError(
-                "geometry.land_stiffness", self.geometry.land_stiffness,
-                "None with the mass-conserving film",
-                "a compliant land goes with film = reynolds for now",
-            )  # fmt: skip
-
 
 @dataclass(frozen=True)
 class SkirtNumerics:
@@ -825,7 +817,9 @@ class _Land:
                   h = h_{rigid} + q\\phi, \\qquad
                   \\partial h/\\partial t \\mathrel{+}= \\phi\\,(q - q_{old})/\\Delta t
 
-        (docs/model.md §Skirt compliance). The residual ``r(q) = K q - Q(q)`` rises
+        (docs/model.md §Skirt compliance; the mass-conserving film takes the
+        deflection's rate through its storage, the gap stepped from the accepted one,
+        deflection and all). The residual ``r(q) = K q - Q(q)`` rises
         with ``q`` (the deflection's squeeze resists it, ``~1/dt``): its root is
         sought by the secant from the last one with the last slope, and where that
         does not settle in a few steps bracketed by steps of ``-r/K``, doubled until
@@ -889,10 +883,21 @@ class _Land:
                 rb, best = residual(qb)
             lo, r_lo, hi, r_hi = (qa, ra, qb, rb) if ra < 0.0 else (qb, rb, qa, ra)
             r, side = rb, 0
+            # the bracket is done at the deflection's own tolerance: on the
+            # mass-conserving film the root can sit on a jump (a fill front crossing a
+            # node), where the residual never comes within tol
+            # node), where the residual never comes within tol, and the secant crawls
+            # at a jump: the bracket is halved when it did not halve in two solves
+            q_tol = 1e-6 * h_least + 3.0 * self.rtol * hi
+            widths = [math.inf, math.inf]
             for _ in range(_MAX_DEFLECTION_ITERATIONS):
-                if abs(r) <= tol or hi - lo <= 1e-7 * h_least:
+                if abs(r) <= tol or hi - lo <= q_tol:
                     break
-                q = hi - r_hi * (hi - lo) / (r_hi - r_lo)
+                if hi - lo > 0.5 * widths[0]:
+                    q = 0.5 * (lo + hi)
+                else:
+                    q = hi - r_hi * (hi - lo) / (r_hi - r_lo)
+                widths = [widths[1], hi - lo]
                 r, best = residual(q)
                 if r > 0.0:
                     hi, r_hi = q, r
@@ -959,7 +964,9 @@ class _Land:
         )  # fmt: skip
         if 0.0 < vis[4] < 1.5:  # the Cross law evaluated: this step's later solves reuse it
             self._eta_step = (self.step, vis.tobytes(), eta_x, out.eta_z.copy())
-        if deflection_rate != 0.0:  # the squeeze of the deflecting land, as skirt_film's
+        if deflection_rate != 0.0 and not self.mc:
+            # the squeeze of the deflecting land, as skirt_film's (the mass-conserving
+            # film's storage steps the gap, deflection and all, from the accepted one)
             squeeze = deflection_rate * self.mode
             st[5, 1:-1, 1:-1] -= (out.fill * out.slope * squeeze * self.node_area)[1:-1, 1:-1]
             out.dhdt += squeeze
@@ -1430,6 +1437,7 @@ class _Model:
             jac[:, 2 + k] = (_sum_forces(moved) - base) / step
             for land, last in zip(self.lands, lasts, strict=True):
                 land.last = last  # the next start is the solved state, not the probe
+                land.deflection = last.deflection
         return jac
 
 

@@ -280,12 +280,6 @@ CASES: list[Bad] = [
         loc=(*SKIRT, "land_stiffness_N_per_um"),
     ),
     Bad(
-        "compliant skirt land on the mass-conserving film",
-        _engine(skirt={"land_stiffness_N_per_um": 10, "film": "mass_conserving"}),
-        loc=(*SKIRT, "land_stiffness_N_per_um"),
-        says="reynolds",
-    ),
-    Bad(
         "barrel profile going back",
         _engine(skirt={"profile_z_mm": [0, 10, 5, 28], "profile_drop_um": [20, 0, 0, 9]}),
         loc=(*SKIRT, "profile_z_mm", 2),

@@ -71,6 +71,14 @@ def test_the_skirt_land_stiffness_reaches_the_solver_in_si_and_null_is_rigid() -
     assert rigid.engine.skirt.geometry.land_stiffness is None
 
 
+def test_a_compliant_land_goes_with_the_mass_conserving_film() -> None:
+    skirt = {"land_stiffness_N_per_um": 10, "film": "mass_conserving"}
+    case = _case({"preset": PRESET, "skirt": skirt}).to_case()
+    assert case.engine.skirt is not None
+    assert case.engine.skirt.geometry.land_stiffness == pytest.approx(10e6, rel=1e-12)
+    assert case.engine.skirt.lubricant.mass_conserving
+
+
 def test_skirt_radius_and_masses_follow_the_engine() -> None:
     engine = {
         "preset": PRESET,

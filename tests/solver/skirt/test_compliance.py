@@ -139,10 +139,69 @@ def test_a_compliant_land_that_ends_where_its_warm_up_did_takes_one_cycle():
     assert_one_periodic_motion(one, whole)
 
 
-def test_stiffness_out_of_range_or_with_the_mass_conserving_film_is_refused():
+def test_stiffness_out_of_range_is_refused():
     with pytest.raises(InputError, match="land_stiffness"):
         with_changes(PAPER_L4_SKIRT, land_stiffness=-1.0)
     with pytest.raises(InputError, match="land_stiffness"):
         with_changes(PAPER_L4_SKIRT, land_stiffness=math.inf)
-    with pytest.raises(InputError, match="land_stiffness"):
-        with_changes(PAPER_L4_SKIRT, land_stiffness=10e6, film="mass_conserving")
+
+
+# --- the compliant land on the mass-conserving film ---
+
+MC = with_changes(PAPER_L4_SKIRT, film="mass_conserving")
+
+
+def test_on_the_mass_conserving_film_the_deflection_balances_the_film_and_opens_the_gap():
+    """One step of 1e-4 s from a full clearance: the same balance, settled to the same
+    tolerance, and the gap the rigid one opened by ``q (z/L)^2``."""
+    soft = _Model(with_changes(MC, land_stiffness=10e6), TIGHT, 0.0).lands[0]
+    ev = soft.evaluate(*LOADED, warm=False, dt=1e-4)
+    q = ev.deflection
+    modal_force = float(np.sum((ev.p + ev.pc) * soft.mode_area))
+    assert q > 0.01 * C
+    h_least = float(soft.h0.min())
+    assert abs(10e6 * q - modal_force) <= 1e-6 * 10e6 * h_least + 3e-10 * modal_force
+    rigid = _Model(MC, TIGHT, 0.0).lands[0].evaluate(*LOADED, warm=False, dt=1e-4)
+    np.testing.assert_allclose(ev.h - rigid.h, q * soft.mode, rtol=0, atol=1e-15)
+    assert float(ev.p.max()) < float(rigid.p.max())
+
+
+def test_on_the_mass_conserving_film_a_stiff_land_steps_as_the_rigid_one():
+    """Ten steps of 1e-4 s closing the gap, each from the last accepted film: a land of
+    5e11 N/m gives by nanometres, so its forces stay as near the rigid land's as the
+    give moves the squeeze and the wedge, step after step: its storage steps the gap,
+    the give with it, from the accepted one. (Over whole cycles the
+    comparison needs the default numerics: on coarse grids the rigid film's own motion
+    varies from cycle to cycle by a few per cent.)"""
+    rigid = _Model(MC, TIGHT, 0.0).lands[0]
+    stiff = _Model(with_changes(MC, land_stiffness=5e11), TIGHT, 0.0).lands[0]
+    _, v, speed = LOADED
+    for k in range(10):
+        e = np.array([1.8e-6, 2.2e-6]) * (k + 1)  # towards LOADED, 2 um a step
+        pair = [land.evaluate(e, v, speed, warm=k > 0, dt=1e-4) for land in (rigid, stiff)]
+        forces = [ev.forces.hydro_force + ev.forces.contact_force for ev in pair]
+        q = pair[1].deflection
+        assert 0.0 < q < 1e-3 * C
+        # the squeeze: the give's change against the gap's (1.8-2.2 um a step); the
+        # wedge: the give over the least film, times the film's h^-3
+        tol = abs(q - stiff.deflection_old) / 1.8e-6 + 3.0 * q / pair[1].forces.min_film
+        assert forces[1] == pytest.approx(forces[0], rel=tol), f"step {k}"
+        assert forces[1] != forces[0]  # it does give
+        for land in (rigid, stiff):
+            land.accept_film(1e-4)
+        stiff.accept_deflection()
+
+
+def test_on_the_mass_conserving_film_a_compliant_skirt_closes_its_oil_books():
+    """Issue 15's 1e-6 of the throughput, with a soft land at part load: the gap's
+    change by the give is oil the clearance holds, stepped through the storage."""
+    op = OperatingPoint(2000.0 * math.pi / 30.0, load_preset("part", 2000.0))
+    case = Case(PAPER_L4, op, 0.0, Options(crank_step_deg=5.0, components=()))
+    state = crank_train_state(case)[0]
+    res = solve_skirt(state, with_changes(MC, land_stiffness=10e6), FAST)
+    conv = res.convergence
+    assert conv["oil_balance_gap"] <= 1e-6
+    assert conv["oil_balance_strip"] <= 1e-6
+    give = res.extras.land_deflection
+    assert give is not None
+    assert give.thrust > 0.01 * C
