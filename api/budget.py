@@ -21,7 +21,9 @@ bearings, finite differences                    0.50      1
 bearings, mobility                              0.03      0.1
 =====================================  ============  =======
 
-A compliant skirt is booked as :data:`COMPLIANT_SKIRT_FACTOR` rigid ones. With the
+A compliant skirt is booked as :data:`COMPLIANT_SKIRT_FACTOR` rigid ones, on either
+film (on the mass-conserving film measured at 2.2-3.1 times the rigid one: 51-95 s
+against 24-41 s at 1 deg, 1500-4000 rpm, 10 and 30 N/um, beside another solve). With the
 rings in the case, the mass-conserving skirt is solved once more for each round in
 which the rings read its liner oil (``solver.case.share_liner_oil``), each round going
 on from where the last ended: measured, the skirt and the rings together took 1.6-2.4

@@ -264,6 +264,10 @@ def test_the_skirt_is_booked_by_its_film_its_compliance_and_its_rounds_with_the_
     assert units(uncoupled, WITH_RINGS) == pytest.approx(0.05 + 60 + 0.25)
     assert units(MC_SKIRT, {"crank_step_deg": 1.0, "components": ["rings"]}) == 0.3
     assert units(MC_SKIRT, {**alone, "crank_step_deg": 0.5}) == pytest.approx(2 * 60.05)
+    # compliant lands on the mass-conserving film: four rigid ones (measured 2.2-3.1x)
+    soft_mc = {**MC_SKIRT, "land_stiffness_N_per_um": 10}
+    assert units(soft_mc, alone) == pytest.approx(0.05 + 4 * 60)
+    assert units(soft_mc, WITH_RINGS) == pytest.approx(0.05 + 3 * 4 * 60 + 0.25)
 
 
 def mc_case(step: float, **skirt: Any) -> dict[str, Any]:
@@ -303,6 +307,22 @@ async def test_a_case_that_would_outlast_the_solve_timeout_is_refused_naming_the
             r = await c.post("/v1/cases", json=body)
             assert r.status_code == 202, r.text
     assert nothing_queued(tmp_path)[1] == 0
+
+
+async def test_a_compliant_mass_conserving_skirt_with_the_rings_names_the_rigid_skirt_as_a_fix(
+    tmp_path: Path,
+) -> None:
+    """720 units a cycle at 1 deg (three solves of a compliant 60-unit skirt): refused,
+    with every fix that applies, the rigid skirt among them."""
+    async with serving(_app(tmp_path)) as c:
+        r = await c.post("/v1/cases", json=mc_case(1.0, land_stiffness_N_per_um=10))
+        assert r.status_code == 422, r.text
+        detail = r.json()["detail"]
+        assert "skirt (mass-conserving, compliant, 3 solves with the rings on its oil)" in detail
+        assert "a crank_step_deg of at least 2.4 deg" in detail  # 720.3 units / 300 s
+        assert "a rigid skirt (skirt.land_stiffness_N_per_um null)" in detail
+        r = await c.post("/v1/cases", json=mc_case(2.5, land_stiffness_N_per_um=10))
+        assert r.status_code == 202, r.text
 
 
 async def test_a_longer_timeout_admits_the_finer_step(tmp_path: Path) -> None:
