@@ -885,7 +885,6 @@ class _Land:
             r, side = rb, 0
             # the bracket is done at the deflection's own tolerance: on the
             # mass-conserving film the root can sit on a jump (a fill front crossing a
-            # node), where the residual never comes within tol
             # node), where the residual never comes within tol, and the secant crawls
             # at a jump: the bracket is halved when it did not halve in two solves
             q_tol = 1e-6 * h_least + 3.0 * self.rtol * hi
