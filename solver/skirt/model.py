@@ -1753,17 +1753,35 @@ def solve_skirt(
     tail = min(n, round(num.warmup_tail_deg / math.degrees(state.step)))
     warmup = 0
     tail_end: np.ndarray | None = None
+    warmup_retries = 0
     if resumed is None and stride >= 2 and n - tail >= 4 * stride:
-        # every stride-th instant, ending where the tail at the case's step begins
-        idx = np.arange((n - tail - 1) % stride, n - tail, stride)
-        # the coarse pass on upwind faces: it only finds a start, and on the limited
-        # faces its Newton iteration can stall (1000 rpm part load with the rings)
-        keep = [land.limited for land in model.lands]
-        for land in model.lands:
-            land.limited = False
-        marcher.cycle(crank[idx], loads[:, idx], stride * dt, 0)
-        for land, k in zip(model.lands, keep, strict=True):
-            land.limited = k
+        while True:
+            # every stride-th instant, ending where the tail at the case's step begins
+            idx = np.arange((n - tail - 1) % stride, n - tail, stride)
+            # the coarse pass on upwind faces: it only finds a start, and on the limited
+            # faces its Newton iteration can stall (1000 rpm part load with the rings)
+            keep = [land.limited for land in model.lands]
+            for land in model.lands:
+                land.limited = False
+            try:
+                marcher.cycle(crank[idx], loads[:, idx], stride * dt, 0)
+                break
+            except ConvergenceError:
+                # it only finds a start: where its steps are too long for the motion's
+                # Newton iteration (the compliant mass-conserving film at 2000 rpm part
+                # load, 25 mm, 4 deg), from rest again at half of them
+                if stride < 4:
+                    raise
+                stride //= 2
+                warmup_retries += 1
+                model = _Model(params, num, cp)
+                stepper = _Stepper(model, params, num, cp)
+                marcher = _March(stepper, marcher.scheme)
+                if model.mc:
+                    model.lay_liner(np.asarray(kin.Y, float))
+            finally:
+                for land, k in zip(model.lands, keep, strict=True):
+                    land.limited = k
         marcher.restart()
         tail_tr = marcher.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
         warmup = 1
@@ -1828,6 +1846,8 @@ def solve_skirt(
     balances = model.balances() if model.mc else {}
     if resumed is not None:
         balances = {**balances, "resumed": 1.0}
+    if warmup_retries:
+        balances = {**balances, "warmup_retries": float(warmup_retries)}
     if len(powers) >= 2:  # the cycle's power against the one before
         balances = {**balances, "power_change": _changes(powers[-2:])[0]}
     if averaged:

@@ -346,6 +346,44 @@ def test_the_warm_up_saves_a_cycle_and_changes_the_result_within_the_tolerance()
     assert_one_periodic_motion(warm, cold)
 
 
+def test_a_warm_up_whose_steps_are_too_long_starts_again_at_half_of_them(monkeypatch):
+    """The warm-up only finds a start: where its coarse pass fails (the motion's
+    Newton iteration, too long a step for it), the solve starts again from rest at half
+    that step, says so, and ends as a solve given the shorter warm-up step does; and
+    where half would be no warm-up at all, it fails as before."""
+    from solver.skirt import model as skirt_model
+
+    state = crank_state(2000, "full", 0.0, 2.5)
+    coarse = replace(FAST, warmup_step_deg=10.0)  # stride 4: 10 deg, then 5 deg
+    cycle = skirt_model._March.cycle
+    failed: list[float] = []
+
+    def first_coarse_pass_fails(self, crank, loads, dt, n):
+        if n == 0 and not failed and crank.size > 1 and crank[1] - crank[0] > 9.0:
+            failed.append(float(crank[1] - crank[0]))
+            raise ConvergenceError("skirt: Newton did not converge (made to fail)")
+        return cycle(self, crank, loads, dt, n)
+
+    monkeypatch.setattr(skirt_model._March, "cycle", first_coarse_pass_fails)
+    again = solve_skirt(state, numerics=coarse)
+    assert failed == [pytest.approx(10.0)]
+    assert again.convergence["warmup_retries"] == 1.0
+    monkeypatch.setattr(skirt_model._March, "cycle", cycle)
+    halved = solve_skirt(state, numerics=replace(FAST, warmup_step_deg=5.0))
+    assert "warmup_retries" not in halved.convergence
+    assert again.power_loss == halved.power_loss
+    np.testing.assert_array_equal(again.series["skirt_e_top"], halved.series["skirt_e_top"])
+
+    def every_coarse_pass_fails(self, crank, loads, dt, n):
+        if n == 0 and crank.size > 1 and crank[1] - crank[0] > 4.0:
+            raise ConvergenceError("skirt: Newton did not converge (made to fail)")
+        return cycle(self, crank, loads, dt, n)
+
+    monkeypatch.setattr(skirt_model._March, "cycle", every_coarse_pass_fails)
+    with pytest.raises(ConvergenceError, match="made to fail"):
+        solve_skirt(state, numerics=replace(FAST, warmup_step_deg=5.0))
+
+
 def assert_one_periodic_motion(a, b):
     """Two answers of one periodic motion: their eccentricities within the tolerance
     of the traces' comparison (twice it: each is that far from the periodic one), the
