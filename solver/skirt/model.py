@@ -419,7 +419,9 @@ class SkirtNumerics:
         step. From rest the first cycle differs from the periodic one by 0.1-0.5 C
         and its end by far less (the films damp the transient within the cycle),
         so with the warm-up one cycle at the case's step usually ends where it
-        started, where three were needed from rest
+        started, where three were needed from rest. A coarse pass that fails starts
+        again from rest at half its step, while that is at least twice the case's
+        (``warmup_retries`` in the convergence)
     warmup_tail_deg : the warm-up's last part, before the cycle's end, at the
         case's step [deg]: the coarse pass is off the periodic motion by its own
         step error (at 4 deg, 3e-3 C at its end), which this much of the case's step
