@@ -1716,15 +1716,15 @@ def solve_skirt(
     m = params.inertia
     cp, cg = state.geom.pin_offset, params.geometry.cg_offset
     resumed = march.resumes(key) if march is not None else None
-    if resumed is None:
-        model = _Model(params, num, cp)
-        stepper = _Stepper(model, params, num, cp)
-    else:
-        stepper = resumed.stepper
-        model = stepper.model
-        model.stats = _Stats(timer=model.stats.timer)  # this solve's counters alone
-        model.stats.timer.film = model.stats.timer.psor = model.stats.timer.jacobian = 0.0
     kin = state.kin
+    if resumed is None:
+        marcher = _from_rest(params, num, cp, np.asarray(kin.Y, float))
+    else:
+        marcher = resumed
+        stats = marcher.stepper.model.stats
+        marcher.stepper.model.stats = _Stats(timer=stats.timer)  # this solve's counters alone
+        stats.timer.film = stats.timer.psor = stats.timer.jacobian = 0.0
+    model = marcher.stepper.model
     dt = state.step / kin.omega
     fgas = np.asarray(state.forces.gas_force, float)
     fpis = -m.piston_mass * np.asarray(kin.Ydd, float)
@@ -1747,10 +1747,6 @@ def solve_skirt(
     ])  # fmt: skip
     clear = params.geometry.clearance
     crank = np.asarray(state.crank_deg, float)
-    if model.mc and resumed is None:
-        model.lay_liner(np.asarray(kin.Y, float))
-
-    marcher = resumed or _March(stepper, num.scheme or ("euler" if model.mc else "bdf2"))
     stride = round(num.warmup_step_deg / math.degrees(state.step))
     tail = min(n, round(num.warmup_tail_deg / math.degrees(state.step)))
     warmup = 0
@@ -1762,7 +1758,6 @@ def solve_skirt(
             idx = np.arange((n - tail - 1) % stride, n - tail, stride)
             # the coarse pass on upwind faces: it only finds a start, and on the limited
             # faces its Newton iteration can stall (1000 rpm part load with the rings)
-            keep = [land.limited for land in model.lands]
             for land in model.lands:
                 land.limited = False
             try:
@@ -1776,14 +1771,10 @@ def solve_skirt(
                     raise
                 stride //= 2
                 warmup_retries += 1
-                model = _Model(params, num, cp)
-                stepper = _Stepper(model, params, num, cp)
-                marcher = _March(stepper, marcher.scheme)
-                if model.mc:
-                    model.lay_liner(np.asarray(kin.Y, float))
-            finally:
-                for land, k in zip(model.lands, keep, strict=True):
-                    land.limited = k
+                marcher = _from_rest(params, num, cp, np.asarray(kin.Y, float))
+                model = marcher.stepper.model
+        for land in model.lands:
+            land.limited = num.content_flux == "limited"
         marcher.restart()
         tail_tr = marcher.cycle(crank[n - tail :], loads[:, n - tail :], dt, 0)
         warmup = 1
@@ -1860,6 +1851,16 @@ def solve_skirt(
             "power_std_error": _standard_error(list(window)),
         }
     return _result(state, params, tr, cycles, residual, model.stats, warmup, balances)
+
+
+def _from_rest(params: SkirtParams, num: SkirtNumerics, cp: float, y: np.ndarray) -> _March:
+    """A march from rest: new lands (the mass-conserving film's liner strips laid for
+    the piston positions ``y`` [m]), their model and its stepper."""
+    model = _Model(params, num, cp)
+    if model.mc:
+        model.lay_liner(y)
+    stepper = _Stepper(model, params, num, cp)
+    return _March(stepper, num.scheme or ("euler" if model.mc else "bdf2"))
 
 
 def friction_power(friction: np.ndarray, piston_speed: np.ndarray) -> np.ndarray:
