@@ -1320,3 +1320,74 @@ def skirt_jacobian_ref(
                           np.sum(ds) + np.sum(db),
                           np.sum(farm[:, None] * ds) + np.sum(farm[:, None] * db))  # fmt: skip
     return OK
+
+
+# --- a land on a Winkler bed (solver.skirt.soft_land) ---
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
+def skirt_winkler_gaps(table, kpc, sig, kk, b, h, dhdp):
+    """Each node's gap on a Winkler bed of modulus ``k`` [Pa/m] (``kk``, a node's
+    each), where the film's
+    pressure ``p`` and the asperities' ``P_c = kpc F_5/2(h/sigma)`` both give:
+    ``h = b + P_c(h)/k`` with ``b = h_rigid + p/k``, and ``dh/dp = 1/(k - dP_c/dh)``,
+    ``dP_c/dh = -2.5 kpc F_3/2 / sigma`` (flat arrays ``b``, ``h``, ``dhdp``). Below
+    eight roughness heights the root of ``ln P_c(h) = ln k + ln(h - b)`` (nearly
+    linear in ``h``) by Newton's method inside its bracket ``(b, max(b, 0) + 8
+    sigma)``, bisected where a step would leave it or not halve it (rtsafe's rule),
+    to a step of 1e-15 m; above, ``h = b + P_c(b)/k`` (a give below 1e-12 m).
+    Returns ``OK`` or ``MAX_ITER``."""
+    for i in range(b.size):
+        bi = b[i]
+        k = kk[i]
+        if bi >= 8.0 * sig:
+            x = bi + kpc * _sk_gt(table, 0, bi / sig) / k
+        else:
+            lo = bi
+            hi = max(bi, 0.0) + 8.0 * sig
+            x = 0.5 * (lo + hi)
+            settled = False
+            for _ in range(200):
+                f52 = _sk_gt(table, 0, x / sig)
+                f32 = _sk_gt(table, 1, x / sig)
+                if f52 <= 1e-300:
+                    hi = x  # no contact this far out: the root is below
+                    xn = 0.5 * (lo + hi)
+                else:
+                    g = math.log(kpc * f52) - math.log(k * (x - bi))
+                    if g > 0.0:
+                        lo = x  # g falls with h
+                    else:
+                        hi = x
+                    dg = -2.5 * f32 / (sig * f52) - 1.0 / (x - bi)
+                    xn = x - g / dg
+                    if not (lo < xn < hi and abs(xn - x) < 0.5 * (hi - lo)):
+                        xn = 0.5 * (lo + hi)
+                step = abs(xn - x)
+                x = xn
+                if step <= 1e-15:
+                    settled = True
+                    break
+            if not settled:
+                return MAX_ITER
+        h[i] = x
+        dhdp[i] = 1.0 / (k + 2.5 * kpc * _sk_gt(table, 1, x / sig) / sig)
+    return OK
+
+
+def skirt_winkler_gaps_ref(table, kpc, sig, kk, b, h, dhdp):
+    """:func:`skirt_winkler_gaps` by ``scipy.optimize.brentq`` on ``h - b - P_c(h)/k``
+    with :func:`solver.lubrication.roughness.greenwood_tripp` (the table unused)."""
+    from scipy.optimize import brentq
+
+    for i in range(b.size):
+        bi, k = float(b[i]), float(kk[i])
+
+        def residual(x, bi=bi, k=k):
+            return x - bi - kpc * float(rough.greenwood_tripp(2.5, x / sig)) / k
+
+        hi = max(bi, 0.0) + 8.0 * sig
+        x = hi if residual(hi) <= 0.0 else brentq(residual, bi, hi, xtol=1e-16, rtol=1e-15)
+        h[i] = x
+        dhdp[i] = 1.0 / (k + 2.5 * kpc * float(rough.greenwood_tripp(1.5, x / sig)) / sig)
+    return OK

@@ -303,6 +303,26 @@ def test_the_greenwood_tripp_table_reaches_hard_contact():
     np.testing.assert_allclose(got[9], rough.greenwood_tripp(1.5, H), rtol=1e-10)
 
 
+def test_the_winkler_gaps_equal_the_reference():
+    """A node's give on a Winkler bed, ``h = b + P_c(h)/k``, from clear of the
+    asperities to 60 roughness heights of overlap: the kernel's bracketed Newton on
+    the table against brentq on the closed forms, to 1e-13 m (the table's 1e-8 of
+    ``P_c/k``, at most 1e-5 m here) and its slope ``dh/dp`` to 1e-7."""
+    asp = PAPER_L4_SKIRT.surfaces.asperities()
+    kpc = asp.pressure_coefficient * asp.composite_modulus
+    sig = PAPER_L4_SKIRT.surfaces.sigma
+    b = np.linspace(-30e-6, 6e-6, 97)
+    kk = np.where(np.arange(b.size) % 2 == 0, 1.2e11, 4e10)
+    got = [np.empty_like(b) for _ in range(2)]
+    ref = [np.empty_like(b) for _ in range(2)]
+    table = kern.skirt_gt_table()
+    assert kern.skirt_winkler_gaps(table, kpc, sig, kk, b, *got) == kern.OK
+    assert kern.skirt_winkler_gaps_ref(table, kpc, sig, kk, b, *ref) == kern.OK
+    np.testing.assert_allclose(got[0], ref[0], rtol=0, atol=1e-13)
+    np.testing.assert_allclose(got[1], ref[1], rtol=1e-7)
+    assert np.all(got[0] >= b)  # the asperities only open the gap
+
+
 # --- the mass-conserving film (skirt_mc_solve) ---
 #
 # Tolerances: the kernel and its reference solve the same complementarity problem by
