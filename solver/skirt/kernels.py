@@ -2,7 +2,8 @@
 
 One land of the skirt (:mod:`solver.skirt.model`, docs/model.md §Piston skirt) on its
 (nx, nz) grid: the film from the gap, the PSOR stencil and solve, the mass-conserving
-film, the film integrals and the superposition Jacobian. Each ``@njit(cache=True,
+film, the film integrals and the superposition Jacobian; and the nodes' give on a
+Winkler bed for the quasi-static study :mod:`solver.skirt.soft_land`. Each ``@njit(cache=True,
 nogil=True)`` kernel ``name`` has its plain Python/numpy twin ``name_ref`` beside it
 (the references build on :mod:`solver.lubrication.roughness` and
 :mod:`solver.lubrication.reynolds`); ``tests/solver/skirt/test_kernels.py`` holds
@@ -1328,8 +1329,8 @@ def skirt_jacobian_ref(
 @njit(cache=True, nogil=True, error_model="numpy")
 def skirt_winkler_gaps(table, kpc, sig, kk, b, h, dhdp):
     """Each node's gap on a Winkler bed of modulus ``k`` [Pa/m] (``kk``, a node's
-    each), where the film's
-    pressure ``p`` and the asperities' ``P_c = kpc F_5/2(h/sigma)`` both give:
+    each), where the film's pressure ``p`` and the asperities' ``P_c = kpc
+    F_5/2(h/sigma)`` both give:
     ``h = b + P_c(h)/k`` with ``b = h_rigid + p/k``, and ``dh/dp = 1/(k - dP_c/dh)``,
     ``dP_c/dh = -2.5 kpc F_3/2 / sigma`` (flat arrays ``b``, ``h``, ``dhdp``). Below
     eight roughness heights the root of ``ln P_c(h) = ln k + ln(h - b)`` (nearly
