@@ -95,7 +95,7 @@ class LandFilm:
     newton: int
 
 
-class _Land:
+class _LandGrid:
     """The thrust land's grid and rigid gap (the anti-thrust land is its mirror)."""
 
     def __init__(self, params: SkirtParams, nx: int, nz: int):
@@ -150,7 +150,7 @@ class _Land:
         return self.h_fixed - e[None, :] * self.cos
 
 
-def _gaps(land: _Land, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None):
+def _gaps(land: _LandGrid, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None):
     """Each node's gap and its slope ``dh/dp``: on a Winkler bed of moduli ``k`` (a
     node's each) the film's and the asperities' pressure both give, ``h = h_r + (p +
     P_c(h))/k`` (:func:`solver.skirt.kernels.skirt_winkler_gaps`); a rigid land's
@@ -165,7 +165,7 @@ def _gaps(land: _Land, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None):
     return h.reshape(hr.shape), dhdp.reshape(hr.shape)
 
 
-def _outflow(land: _Land, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None, speed: float):
+def _outflow(land: _LandGrid, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None, speed: float):
     """Net outflow ``G`` of every node's cell [m^3/s], its Jacobian and the nodes'
     gaps (``speed``: the liner's velocity along +z relative to the skirt). The fluid
     terms hold the gap above ``H_FLOOR`` roughness heights, as the skirt's film does."""
@@ -214,7 +214,9 @@ def _outflow(land: _Land, p: np.ndarray, hr: np.ndarray, k: np.ndarray | None, s
     return g.reshape(land.shape), jac, h
 
 
-def _solve(land: _Land, hr: np.ndarray, k: np.ndarray | None, speed: float, p0: np.ndarray | None):
+def _solve(
+    land: _LandGrid, hr: np.ndarray, k: np.ndarray | None, speed: float, p0: np.ndarray | None
+):
     """The complementarity problem ``p >= 0, G >= 0, p G = 0`` on the free nodes by
     the semi-smooth Newton method on ``min(p, G / s)`` with a backtracking line search
     on its norm (``s``: a conductance scale, so both parts are pressures)."""
@@ -285,16 +287,16 @@ def land_film(
     nz: int = 29,
     start: np.ndarray | None = None,
     bed: str = "uniform",
-    _land: _Land | None = None,
+    _land: _LandGrid | None = None,
 ) -> LandFilm:
     """The thrust land's steady film at ``e_top``, ``e_bottom`` [m] (+ towards the
     land), the liner sliding at ``speed`` [m/s] past the skirt along +z (from the
     skirt's top to its bottom: the piston moving up), on a Winkler bed of
-    ``stiffness`` [Pa/m] (``inf``: rigid) spread as ``bed`` (:meth:`_Land.moduli`);
+    ``stiffness`` [Pa/m] (``inf``: rigid) spread as ``bed`` (:meth:`_LandGrid.moduli`);
     ``start``: a pressure to start from."""
     if not (math.isfinite(speed)):
         raise InputError("soft_land.speed", speed, "finite")
-    land = _land or _Land(params, nx, nz)
+    land = _land or _LandGrid(params, nx, nz)
     k = land.moduli(stiffness, bed)
     hr = land.rigid_gap(e_top, e_bottom)
     p, its = _solve(land, hr, k, speed, start)
@@ -372,7 +374,7 @@ def carry_side_force(
     (quasi-static; ``start``: eccentricities to start from)."""
     if not math.isfinite(side_force):
         raise InputError("soft_land.side_force", side_force, "finite")
-    land = _Land(params, nx, nz)
+    land = _LandGrid(params, nx, nz)
     c = params.geometry.clearance
     scale = max(abs(side_force), 1.0)
     cache: dict[int, np.ndarray | None] = {1: None, -1: None}

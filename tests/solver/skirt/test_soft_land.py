@@ -27,7 +27,7 @@ import pytest
 from solver.errors import InputError
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
-from solver.skirt import PAPER_L4_SKIRT
+from solver.skirt import PAPER_L4_SKIRT, with_changes
 from solver.skirt import soft_land as sl
 
 C = PAPER_L4_SKIRT.geometry.clearance
@@ -36,8 +36,8 @@ LOADED = (0.8 * C, 0.85 * C, 6.0)
 """The thrust land a few microns from the liner at the crown, sliding at 6 m/s."""
 
 
-def _land() -> sl._Land:
-    return sl._Land(PAPER_L4_SKIRT, NX, NZ)
+def _land() -> sl._LandGrid:
+    return sl._LandGrid(PAPER_L4_SKIRT, NX, NZ)
 
 
 def test_the_rigid_land_is_the_reynolds_film_of_its_gap():
@@ -58,6 +58,22 @@ def test_the_rigid_land_is_the_reynolds_film_of_its_gap():
     ref = rey.solve(problem, rey.ReynoldsSettings(rtol=1e-10)).p
     assert film.peak_pressure > 1e6  # a loaded film, not a trivial one
     assert np.max(np.abs(film.p - ref)) <= 1e-6 * film.peak_pressure
+
+
+def test_a_land_of_uniform_gap_shears_as_couette_flow():
+    """No wedge, no pressure: the land's friction is ``eta U A / h`` exactly (the
+    land's area ``R alpha L`` from the nodes' control areas), on any bed."""
+    flat = with_changes(
+        PAPER_L4_SKIRT, profile_drop=(0.0,) * len(PAPER_L4_SKIRT.geometry.profile_z), ovality=0.0
+    )
+    g = flat.geometry
+    area = g.radius * math.radians(g.arc_deg) * g.length
+    u = 6.0
+    for k in (math.inf, sl.HOOP_STIFFNESS):
+        film = sl.land_film(flat, 0.0, 0.0, u, k, NX, NZ)
+        assert film.peak_pressure == 0.0
+        couette = flat.lubricant.viscosity * u * area / g.clearance
+        assert film.friction == pytest.approx(couette, rel=1e-12)
 
 
 def test_a_stiff_bed_gives_the_rigid_land():
