@@ -10,7 +10,7 @@ model    the skirt's inputs (geometry, surfaces, lubricant, inertia, numerics), 
 kernels  their numba kernels (Patir-Cheng factors, Greenwood-Tripp integrals, film
          assembly, PSOR, the mass-conserving film, force integrals, the banded
          superposition Jacobian), each beside its plain reference
-soft_land  one land on a Winkler bed, quasi-static (a study of a local give, not in
+soft_land  both lands on a Winkler bed, quasi-static (a study of a local give, not in
          the cycle solve: docs/model.md §Local compliance, quasi-static)
 """
 
