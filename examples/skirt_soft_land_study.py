@@ -67,8 +67,8 @@ def main() -> None:
 
 def cycle(load: str, rpm: float, every_deg: float = 10.0) -> None:
     """Quasi-static over a cycle (0 mm, full load at equal IMEP): at every
-    ``every_deg`` the loaded land carries the crank train's side force at the piston's
-    speed, both lands in the balance; the mean power of both [W]."""
+    ``every_deg`` both lands carry the crank train's side force at the piston's speed;
+    the mean power of both, over the cycle and by stroke [W]."""
     from skirt_calibration import state_at
 
     state = state_at(load, rpm, 0.0)
