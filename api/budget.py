@@ -17,6 +17,7 @@ skirt, Reynolds film                            0.76      1.5
 skirt, Reynolds film, compliant lands           2.62      6
 skirt, mass-conserving film                  26-43        60
 rings                                           0.12      0.25
+rings, oil carried from ring to ring         1.9-4.0      8
 bearings, finite differences                    0.50      1
 bearings, mobility                              0.03      0.1
 =====================================  ============  =======
@@ -28,7 +29,10 @@ rings in the case, the mass-conserving skirt is solved once more for each round 
 which the rings read its liner oil (``solver.case.share_liner_oil``), each round going
 on from where the last ended: measured, the skirt and the rings together took 1.6-2.4
 times the skirt alone (2-3 rounds at 1000-4000 rpm; 3.2-4.0 times while each round
-started from rest), and the case books :data:`LINER_SKIRT_SOLVES` skirt solves.
+started from rest), and the case books :data:`LINER_SKIRT_SOLVES` skirt solves. Rings
+that feed each other (``rings.oil_transport``; 12-15 ring-pack solves, measured on a
+busy day, 2026-12-25) are booked at :data:`TRANSPORT_RINGS_UNITS` a solve, and with the
+mass-conserving skirt's liner oil once more a round.
 
 A sweep books its cells, plus ``max_evaluations`` search cases per operating point
 when it refines; an optimisation books ``grid_points + max_evaluations`` cases per
@@ -57,6 +61,9 @@ COMPLIANT_SKIRT_FACTOR = 4.0
 """A skirt with compliant lands (``land_stiffness_N_per_um``) against a rigid one."""
 LINER_SKIRT_SOLVES = 3.0
 """Skirt solves of a case whose rings read the mass-conserving skirt's liner oil."""
+TRANSPORT_RINGS_UNITS = 8.0
+"""Units per cycle at 1 deg of a ring pack whose rings feed each other through the
+liner (``rings.oil_transport``)."""
 COMPONENT_UNITS: dict[str, float] = {"rings": 0.25, "bearings": 1.0}
 """Units per cycle at 1 deg of the rings and of the bearings by finite differences."""
 MOBILITY_BEARINGS_UNITS = 0.1
@@ -86,6 +93,12 @@ def _coupled(case: Mapping[str, Any]) -> bool:
     )
 
 
+def _transported(case: Mapping[str, Any]) -> bool:
+    engine = case.get("engine")
+    rings = engine.get("rings") if isinstance(engine, Mapping) else None
+    return isinstance(rings, Mapping) and rings.get("oil_transport") is True
+
+
 def _compliant(case: Mapping[str, Any]) -> bool:
     return _skirt(case).get("land_stiffness_N_per_um") is not None
 
@@ -107,6 +120,9 @@ def cycle_units(case: Mapping[str, Any]) -> float:
             per_cycle += skirt * (LINER_SKIRT_SOLVES if _coupled(case) else 1.0)
         elif name == "bearings" and options.get("bearing_method") == "mobility":
             per_cycle += MOBILITY_BEARINGS_UNITS
+        elif name == "rings" and _transported(case):
+            solves = 1.0 + (LINER_SKIRT_SOLVES if _coupled(case) else 0.0)
+            per_cycle += TRANSPORT_RINGS_UNITS * solves
         else:
             per_cycle += COMPONENT_UNITS.get(name, 1.0)
     return per_cycle
@@ -123,6 +139,8 @@ def _what(case: Mapping[str, Any]) -> str:
     for c in options.get("components") or ():
         if c == "bearings" and options.get("bearing_method") == "mobility":
             names.append("bearings (mobility)")
+        elif c == "rings" and _transported(case):
+            names.append("rings (oil carried from ring to ring)")
         elif c == "skirt":
             how = ["mass-conserving" if _film(case) == "mass_conserving" else "Reynolds"]
             if _compliant(case):

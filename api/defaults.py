@@ -228,7 +228,9 @@ SKIRT_DEFAULTS: tuple[Default, ...] = (
         "skirt.ring_film",
         "0.5 um",
         "mass-conserving film, without the rings in the case: half a flooded oil "
-        "ring's least film of about 1 um (with the rings: half their own at each step)",
+        "ring's least film of about 1 um, the lower bound of what a full film leaves "
+        "(with the rings: the film the oil ring leaves at each step, its exit flux over "
+        "the liner's speed, docs/model.md §Ring friction)",
     ),
     Default(
         "skirt.ring_distance",
@@ -326,6 +328,19 @@ RINGS_DEFAULTS: tuple[Default, ...] = (
         "boundary friction of ring on liner in engine oil, 0.08-0.13 in the literature",
     ),
     Default("rings.oil_film", "flooded", "issue 5: flooded by default, starved as an option"),
+    Default(
+        "rings.oil_transport",
+        "off",
+        "every ring meets rings.oil_film (flooded); on, the rings feed each other through "
+        "the liner and the pack loses 66 % more at 2000 rpm full load (docs/validation.md, "
+        "Oil carried from ring to ring)",
+    ),
+    Default(
+        "rings.land_heights",
+        "3.5, 3.5 mm",
+        "second and third lands of a 75 mm gasoline piston, as behind rings.land_volumes; "
+        "only oil_transport reads them",
+    ),
     Default(
         "rings.gas",
         "400 K, R 287 J/(kg K), kappa 1.35, Cd 0.65",

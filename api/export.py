@@ -242,6 +242,7 @@ for _i in range(1, 4):
     SERIES[f"ring{_i}_power"] = _api(f"ring{_i}_power_W", 1.0)
     SERIES[f"ring{_i}_contact_force"] = _api(f"ring{_i}_contact_force_N", 1.0)
     SERIES[f"ring{_i}_contact_share"] = _api(f"ring{_i}_contact_share", 1.0)
+    SERIES[f"ring{_i}_left_film"] = _api(f"ring{_i}_left_film_um", 1e6)
 for _j in range(1, MAX_MAINS + 1):
     SERIES[f"main{_j}_eccentricity"] = _api(f"main{_j}_eccentricity", 1.0)
     SERIES[f"main{_j}_min_film"] = _api(f"main{_j}_min_film_um", 1e6)

@@ -40,7 +40,7 @@ from solver.result import BearingLoadSummary, Geometry, Result
 from solver.rings import PAPER_L4_RINGS, rings_component
 from solver.skirt import SkirtMarch, skirt_component
 
-SOLVER_VERSION = "0.7.9"
+SOLVER_VERSION = "0.7.10"
 """Part of every cache key: bump it whenever a result could change."""
 
 Progress = Callable[[float], None]
@@ -250,11 +250,12 @@ def ring_pack_friction(rings: ComponentResult) -> np.ndarray:
 
 
 def oil_ring_film(rings: ComponentResult) -> np.ndarray:
-    """The film the last ring (the oil-control ring) leaves on the liner below it [m]:
-    half its least film, the Couette content a full film carries out of its exit
-    (a lower bound: the exit gap is at least the least gap)."""
-    last = max(k for k in rings.series if k.startswith("ring") and k.endswith("_min_film"))
-    return 0.5 * np.asarray(rings.series[last], float)
+    """The film the last ring (the oil-control ring) leaves on the liner [m]: the oil
+    its trailing land passes, over the liner's speed (``ring{i}_left_film``,
+    :attr:`solver.rings.RingFilm.left_film`); the skirt reads it where the ring leaves
+    it below itself, on its up-strokes."""
+    last = max(k for k in rings.series if k.startswith("ring") and k.endswith("_left_film"))
+    return np.asarray(rings.series[last], float)
 
 
 def _load_summary(magnitude: np.ndarray) -> BearingLoadSummary:

@@ -90,6 +90,7 @@ for _i in range(1, 4):
     SERIES[f"ring{_i}_contact_share"] = _spec(
         "-", f"ring {_i} share of the load the asperities carry"
     )
+    SERIES[f"ring{_i}_left_film"] = _spec("m", f"oil film ring {_i} leaves on the liner")
 for _j in range(1, MAX_MAINS + 1):
     SERIES[f"main{_j}_eccentricity"] = _spec("-", "ratio")
     SERIES[f"main{_j}_min_film"] = _spec("m", "least film")

@@ -492,7 +492,24 @@ class RingsSchema(_Section):
         _default_of(_RINGS, "oil_film", 1e-6),
         gt=0,
         lt=1000,
-        description="Oil film available on the liner [um]; null: every face flooded",
+        description="Oil film available on the liner [um]; null: every face flooded. "
+        "With oil_transport only the oil-control ring's down-stroke meets it",
+    )
+    oil_transport: Annotated[bool, SI("oil_transport")] = Field(
+        _default_of(_RINGS, "oil_transport"),
+        description="The rings feed each other through the liner: each meets the film "
+        "the last ring to pass that height left, and only the oil-control ring's "
+        "down-stroke meets oil_film_um (or the mass-conserving skirt's liner oil); "
+        "false: every ring meets oil_film_um",
+    )
+    land_heights_mm: Annotated[
+        list[Annotated[float, Field(gt=0, le=50)]] | None, SI("land_heights", 1e-3)
+    ] = Field(
+        _default_of(_RINGS, "land_heights", 1e-3),
+        max_length=2,
+        description="Axial height of the piston land between ring k and k+1, one fewer "
+        "than rings [mm]: how far apart the rings run on the liner (oil_transport); "
+        "null: 3.5 mm each",
     )
     gas_temperature_K: Annotated[float, SI("gas_temperature")] = Field(
         _default_of(_RINGS, "gas_temperature"),
@@ -528,6 +545,13 @@ class RingsSchema(_Section):
                 self.land_volumes_cm3,
                 f"{n - 1} volumes for {n} rings",
                 "one volume between each pair of rings",
+            )
+        if self.land_heights_mm is not None and len(self.land_heights_mm) != n - 1:
+            raise _limit_error(
+                ("land_heights_mm",),
+                self.land_heights_mm,
+                f"{n - 1} heights for {n} rings",
+                "one height between each pair of rings, or null for 3.5 mm each",
             )
         if self.liner_roughness_um == 0 and self.ring_roughness_um == 0:
             raise _limit_error(

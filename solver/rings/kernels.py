@@ -288,6 +288,31 @@ def ring_land_friction(
 
 
 @njit(cache=True, nogil=True, error_model="numpy")
+def ring_land_exit_flux(u, h_oil, act, theta, p, a, c):
+    """The oil leaving the land at its trailing edge, along ``+z`` per unit
+    circumference [m^2/s], at the solution :func:`ring_land_friction` left (its film
+    fraction swept): the finite-volume flux ``q = U/2 theta C - A dp/dz`` (the one
+    :func:`solver.lubrication.reynolds.face_fluxes` gives) through the last face in the
+    sliding direction whose upstream node holds oil. A starved outlet's dry nodes hold
+    none: the oil leaves through its meniscus face. A land dry from edge to edge passes
+    the liner's layer ``U h_oil`` under it untouched; no sliding (``u = 0``), no edge
+    trails and it returns 0."""
+    n = p.shape[0]
+    full = 1.0 - 1e-12
+    if u > 0.0:
+        for j in range(n - 2, -1, -1):
+            if act[j] or theta[j] >= full:
+                return 0.5 * u * c[j] * theta[j] - a[j] * (p[j + 1] - p[j])
+    elif u < 0.0:
+        for j in range(1, n):
+            if act[j] or theta[j] >= full:
+                return 0.5 * u * c[j - 1] * theta[j] - a[j - 1] * (p[j] - p[j - 1])
+    else:
+        return 0.0
+    return u * max(h_oil, 0.0)
+
+
+@njit(cache=True, nogil=True, error_model="numpy")
 def ring_balance(
     x, h1, h2, steady, dt, u, k, pa, pb, pback, load, dn, df, wn, dz, tab, lnh0, inv, sigma,
     eta, einf, rc, m, thin, h_oil, model, act, theta, p, a, c,
@@ -328,8 +353,9 @@ def ring_march(
     (:func:`ring_land_solve`).
 
     ``hist`` holds ``ln h_m`` at the two steps before the first. ``out`` rows:
-    ``h_m, dh_m/dt, hydro, contact, shear friction, boundary friction, spare``
-    (forces per unit circumference, frictions on the liner along ``+z``).
+    ``h_m, dh_m/dt, hydro, contact, shear friction, boundary friction, residual, exit
+    flux`` (forces per unit circumference, frictions on the liner along ``+z``; the
+    exit flux is the trailing land's :func:`ring_land_exit_flux`, along ``+z``).
     Returns ``(status, step, worst residual, most iterations)``: status 0 ok,
     1 no convergence, 2 no film below ``x_hi``, 3 none above ``x_lo``, ``10 +`` a
     Reynolds kernel status.
@@ -375,6 +401,10 @@ def ring_march(
             if it > max_iter:
                 return 1, k, abs(r), it
             s = slope if slope < 0.0 else -2.0
+            if abs(r / s) < xtol:
+                # a slope taken across a jump of the residual (a starved meniscus
+                # crossing a node) is steep enough to stall the step: the default one
+                s = -2.0
             dx = -r / s
             dx = min(max(dx, -1.0), 1.0)
             xn = x + dx
@@ -402,8 +432,9 @@ def ring_march(
                 return 10 + st, k, abs(r), it
             if xn != x:
                 sn = (rn - r) / (xn - x)
-                if sn < 0.0:
-                    slope = sn
+                # the residual rose where it should fall (a kink at a starved meniscus):
+                # the default slope next, or a steep old one creeps at it for ever
+                slope = sn if sn < 0.0 else -2.0
             x = xn
             r = rn
             if r > 0.0:
@@ -423,6 +454,8 @@ def ring_march(
                 h, u, dn[j], df[j], dz[j], tab, lnh0, inv, sigma, ek, ik, rk, m, thin, model,
                 act[j], theta[j], p[j], a[j], c[j],
             )  # fmt: skip
+        jt = nl - 1 if u > 0.0 else 0  # the land the liner leaves last
+        out[7, k] = ring_land_exit_flux(u, hk, act[jt], theta[jt], p[jt], a[jt], c[jt])
         out[0, k] = h
         out[1, k] = hdot
         out[2, k] = hydro
@@ -447,8 +480,9 @@ def ring_table_ref(tab, row, lnh0, inv, H):
 
 
 def ring_march_ref(
-    balance, friction, u_arr, mu_f, hist, steady_first, tol, xtol, max_iter, x_lo, x_hi
-):
+    balance, friction, u_arr, mu_f, hist, steady_first, tol, xtol, max_iter, x_lo, x_hi,
+    exit_flux=None,
+):  # fmt: skip
     """Reference of :func:`ring_march`: the same bracketed secant iteration on
     ``x = ln h_m`` at each step, in plain Python, on any land model.
 
@@ -456,11 +490,12 @@ def ring_march_ref(
     residual over the load scale, the squeeze rate, the film and asperity loads per
     unit circumference) at ``h_m = exp(x)``, step ``k`` with the two previous films
     ``h1``, ``h2``; ``friction(h, u, k)`` the hydrodynamic shear on the liner at the
-    state the last call of ``balance`` left. Returns ``(status, step, worst residual,
-    most iterations, out)``, ``out`` rows as in :func:`ring_march`.
+    state the last call of ``balance`` left, and ``exit_flux(h, u, k)`` (optional; 0
+    without it) the oil the trailing land passes there. Returns ``(status, step, worst
+    residual, most iterations, out)``, ``out`` rows as in :func:`ring_march`.
     """
     nsteps = len(u_arr)
-    out = np.zeros((7, nsteps))
+    out = np.zeros((8, nsteps))
     x1, x2 = hist[0], hist[1]
     slope = -2.0
     worst = 0.0
@@ -485,7 +520,7 @@ def ring_march_ref(
             it += 1
             if it > max_iter:
                 return 1, k, abs(r), it, out
-            s = slope if slope < 0.0 else -2.0
+            s = slope if slope < 0.0 and abs(r / slope) >= xtol else -2.0
             xn = x + min(max(-r / s, -1.0), 1.0)
             if have_a and have_b:
                 width = xb - xa
@@ -502,8 +537,8 @@ def ring_march_ref(
                         return 2, k, abs(r), it, out
                     xn = x_hi
             rn, hdot, hydro, contact = balance(xn, h1, h2, steady, k)
-            if xn != x and (rn - r) / (xn - x) < 0.0:
-                slope = (rn - r) / (xn - x)
+            if xn != x:
+                slope = (rn - r) / (xn - x) if (rn - r) / (xn - x) < 0.0 else -2.0
             x, r = xn, rn
             if r > 0.0:
                 xa, have_a = x, True
@@ -513,7 +548,9 @@ def ring_march_ref(
         worst = max(worst, abs(r))
         most = max(most, it)
         h = math.exp(x)
-        out[:, k] = (h, hdot, hydro, contact, friction(h, u, k), -mu_f * contact * np.sign(u), r)
+        shear = friction(h, u, k)
+        flux = 0.0 if exit_flux is None else exit_flux(h, u, k)
+        out[:, k] = (h, hdot, hydro, contact, shear, -mu_f * contact * np.sign(u), r, flux)
         x2 = x if steady else x1
         x1 = x
     return 0, nsteps, worst, most, out

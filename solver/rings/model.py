@@ -65,6 +65,7 @@ march in time) are the ring-pack section of :mod:`solver.lubrication.kernels`.
 
 from __future__ import annotations
 
+import bisect
 import math
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
@@ -82,10 +83,12 @@ from solver.rings import blowby, kernels
 
 __all__ = [
     "KGF",
+    "LAND_HEIGHT",
     "PAPER_L4_RINGS",
     "FaceProfile",
     "Land",
     "LandFilm",
+    "LinerPasses",
     "Ring",
     "RingFilm",
     "RingNumerics",
@@ -93,7 +96,9 @@ __all__ = [
     "RingPackSolution",
     "land_film",
     "land_grid",
+    "liner_passes",
     "ring_film",
+    "ring_offsets",
     "ring_temperatures",
     "ring_viscosity",
     "rings_component",
@@ -103,6 +108,10 @@ __all__ = [
 
 KGF = 9.80665
 """One kilogram-force [N]."""
+
+LAND_HEIGHT = 3.5e-3
+"""Default height of a piston land between two rings [m]: the second and third lands
+of a 75 mm gasoline piston, the annuli behind :data:`PAPER_L4_RINGS`'s land volumes."""
 
 BackPressure = Literal["max", "above", "below"]
 
@@ -254,6 +263,13 @@ class RingPack:
     gas_constant : specific gas constant of the blow-by gas [J/(kg K)]
     kappa : ratio of specific heats of the blow-by gas [-]
     discharge_coefficient : of the end gaps [-]
+    land_heights : axial height of the piston land between ring ``k`` and ``k + 1``
+        [m], one per pair; ``None``: :data:`LAND_HEIGHT` each. With the ring widths, how
+        far apart the rings run on the liner (:func:`ring_offsets`)
+    oil_transport : the rings feed each other through the liner (:func:`liner_passes`):
+        each ring meets the film the last ring to pass that height left there, and only
+        the oil-control ring's down-stroke takes the pack's ``oil_film`` (or the
+        skirt's liner map); ``False``: every ring meets ``oil_film``
     """
 
     rings: tuple[Ring, ...]
@@ -271,6 +287,8 @@ class RingPack:
     gas_constant: float = 287.0
     kappa: float = 1.35
     discharge_coefficient: float = 0.65
+    land_heights: tuple[float, ...] | None = None
+    oil_transport: bool = False
 
     @property
     def sigma(self) -> float:
@@ -303,6 +321,12 @@ class RingPack:
         for k, v in enumerate(self.land_volumes):
             if not (math.isfinite(v) and v > 0.0):
                 raise InputError(f"land_volumes[{k}]", v, "> 0")
+        heights = self.land_heights if self.land_heights is not None else ()
+        if self.land_heights is not None and len(heights) != len(self.rings) - 1:
+            raise InputError("land_heights", len(heights), f"{len(self.rings) - 1}: one per land")
+        for k, v in enumerate(heights):
+            if not (math.isfinite(v) and 0.0 < v <= 0.05):
+                raise InputError(f"land_heights[{k}]", v, "in (0, 0.05] m")
         if self.viscosity is not None and not (
             math.isfinite(self.viscosity) and self.viscosity > 0.0
         ):
@@ -610,6 +634,15 @@ class RingFilm:
     friction : friction force on the piston along ``+Y`` (towards the crank, the sign
         of ``gas_force``) [N]: negative while the piston moves down
     power : ``|friction * dY/dt|`` [W]
+    exit_flux : the oil the ring passes out of its trailing edge onto the liner, per
+        unit circumference, in the liner's direction of travel past the ring [m^2/s]
+        (:func:`solver.rings.kernels.ring_land_exit_flux`; 0 at rest)
+    left_film : the film that leaves on the liner behind the ring [m]: ``exit_flux /
+        |dY/dt|``, the liner carrying all that leaves the trailing edge, up to the gap
+        at that edge (the most a layer on the liner can carry out under it: near a
+        dead centre the gas can push out more than the slow liner takes, and that
+        stays behind the ring). At rest, where nothing is laid, half the least film, a
+        full film's exit content
     cycles, residual : film cycles taken and the last relative change of the trace
     balance_residual : largest radial-balance residual accepted, over the load scale
     iterations : largest number of balance iterations in one step
@@ -621,6 +654,8 @@ class RingFilm:
     contact_force: np.ndarray
     friction: np.ndarray
     power: np.ndarray
+    exit_flux: np.ndarray
+    left_film: np.ndarray
     cycles: int
     residual: float
     balance_residual: float
@@ -756,12 +791,12 @@ def ring_film(
             )
         return res, it
 
-    out = np.empty((7, n))
+    out = np.empty((8, n))
     if periodic:
         # spin-up over the last quarter of the cycle from the steady film: the film
         # forgets its start well within that, so two cycles usually close the loop
         k0 = n - max(n // 4, 2)
-        spin = np.empty((7, n - k0))
+        spin = np.empty((8, n - k0))
         march(slice(k0, n), np.full(2, math.log(1e-6)), True, spin, 0)
         hist = np.log(np.array([spin[0, -1], spin[0, -2]]))
         steady = False
@@ -796,6 +831,11 @@ def ring_film(
         )
     circ = 2.0 * math.pi * radius
     friction = -circ * (out[4] + out[5])  # on the piston, along +Y
+    passed = out[7] * np.sign(u)  # along the liner's travel past the ring
+    moving = u != 0.0
+    laid = np.divide(np.maximum(passed, 0.0), np.abs(u), where=moving, out=np.zeros(n))
+    exit_gap = out[0] + np.where(u > 0.0, dn[-1, -1], dn[0, 0])
+    laid = np.minimum(laid, exit_gap)
     return RingFilm(
         min_film=out[0].copy(),
         film_rate=out[1].copy(),
@@ -803,6 +843,8 @@ def ring_film(
         contact_force=circ * out[3],
         friction=friction,
         power=np.abs(friction * speed),
+        exit_flux=passed,
+        left_film=np.where(moving, laid, 0.5 * out[0]),
         cycles=cycles,
         residual=residual,
         balance_residual=worst,
@@ -823,6 +865,9 @@ class RingPackSolution:
     labyrinth : the gas state (:class:`solver.rings.blowby.Labyrinth`)
     p_above, p_below : gas pressure on each ring's two sides ``(n_rings, n)`` [Pa]
     power : ring-pack friction power [W]
+    passes : with ``oil_transport``, the liner's oil the final films give
+        (:class:`LinerPasses`); ``None`` without
+    rounds : ring-pack solves taken (1 without ``oil_transport``)
     """
 
     films: tuple[RingFilm, ...]
@@ -830,6 +875,8 @@ class RingPackSolution:
     p_above: np.ndarray
     p_below: np.ndarray
     power: np.ndarray
+    passes: LinerPasses | None = None
+    rounds: int = 1
 
     @property
     def blowby(self) -> np.ndarray:
@@ -859,6 +906,138 @@ def ring_viscosity(
     return lube.film_viscosity(oil, ring_temperatures(state, temps), fx.shear_thinning)
 
 
+# --------------------------------------------------------------------------- #
+# Oil carried from ring to ring
+# --------------------------------------------------------------------------- #
+
+TRANSPORT_TOL = 1e-3
+"""The rounds of :func:`solve_ring_pack` with ``oil_transport`` stop when the pack's
+mean power repeats to this, relative."""
+TRANSPORT_ROUNDS = 30
+"""Ring-pack solves before the transport is an error."""
+TRANSPORT_RELAXATION = 0.7
+"""Each round's films are this share of the new map's and the rest of the last
+round's. Undamped, the pack's power climbs to its limit in fewer rounds (7 at 2000 rpm
+full load), but a round can overshoot into a top ring fed too little to carry the gas
+behind it (at 4000 rpm full load); 0.7 settles in 12-15 rounds at 1000-4000 rpm."""
+DRY_FILM = 1e-10
+"""The film a ring meets on a liner the pack has wiped clean [m]: a tenth of a
+nanometre, no oil for any face (the kernels need a positive film)."""
+
+
+def ring_offsets(pack: RingPack) -> np.ndarray:
+    """Each ring's mid-width below the top ring's [m]: half widths and the lands
+    between (``pack.land_heights``, :data:`LAND_HEIGHT` each by default)."""
+    heights = pack.land_heights or (LAND_HEIGHT,) * (len(pack.rings) - 1)
+    out = [0.0]
+    for i in range(1, len(pack.rings)):
+        w = 0.5 * (pack.rings[i - 1].width + pack.rings[i].width)
+        out.append(out[-1] + w + heights[i - 1])
+    return np.array(out)
+
+
+@dataclass(frozen=True)
+class LinerPasses:
+    """What the rings met on the liner over a periodic cycle (:func:`liner_passes`).
+
+    met : the mean film on the liner each ring swept at each step ``(n_rings, n)`` [m]
+        (at rest the film under it; NaN where the ring meets the oil below the pack
+        instead)
+    met_volume, left_volume : oil each ring met on this map and left on it over the
+        cycle, per unit circumference ``(n_rings,)`` [m^2]
+    below : the map's oil the oil-control ring's down-stroke sweeps off without meeting
+        it (its oil comes from below the pack: the oil the ring left going up, which goes
+        on to the skirt), per unit circumference [m^2]
+    stored : what the map gained over the cycle [m^2]: the books are ``left_volume.sum()
+        = met_volume.sum() + below + stored``, and the map repeats, so it is round-off
+    """
+
+    met: np.ndarray
+    met_volume: np.ndarray
+    left_volume: np.ndarray
+    below: float
+    stored: float
+
+
+class _LinerFilm:
+    """The film on a stretch of liner, piecewise constant between sorted edges: a ring
+    lays its film exactly over what it swept, so what the next ring meets is what was
+    laid, without a grid's smearing."""
+
+    def __init__(self, lo: float, hi: float) -> None:
+        self.edges = [lo, hi]
+        self.films = [0.0]
+
+    def _cut(self, x: float) -> int:
+        """Make ``x`` an edge; its index."""
+        i = bisect.bisect_left(self.edges, x)
+        if self.edges[i] != x:
+            self.edges.insert(i, x)
+            self.films.insert(i, self.films[i - 1])
+        return i
+
+    def volume(self, a: float, b: float) -> float:
+        """Oil on ``a..b`` [m^2, per unit circumference]."""
+        i = bisect.bisect_right(self.edges, a) - 1
+        total = 0.0
+        while i < len(self.films) and self.edges[i] < b:
+            total += (min(self.edges[i + 1], b) - max(self.edges[i], a)) * self.films[i]
+            i += 1
+        return total
+
+    def lay(self, a: float, b: float, film: float) -> None:
+        i, j = self._cut(a), self._cut(b)
+        del self.edges[i + 1 : j]
+        self.films[i:j] = [film]
+
+    def total(self) -> float:
+        return float(np.dot(np.diff(self.edges), self.films))
+
+
+def liner_passes(position: np.ndarray, offsets: np.ndarray, left: np.ndarray) -> LinerPasses:
+    """The oil the rings meet when each ring meets what the last ring to pass a height
+    of the liner left there, over a periodic cycle.
+
+    Ring ``i`` sweeps ``position + offsets[i]`` (the piston's distance from TDC) and
+    lays ``left[i, k]`` [m] on what it sweeps in step ``k``; in each step the ring that
+    leads goes first (the oil-control ring going down, the top ring going up). What a
+    ring meets is the mean film over what it sweeps. The oil-control ring's
+    down-stroke meets the oil below the pack, which this map does not hold (the
+    caller's supply), so its ``met`` is NaN there. Two cycles: the first lays the
+    map, the second meets it.
+    """
+    n_rings, n = left.shape
+    x = position[None, :] + offsets[:, None]
+    liner = _LinerFilm(float(x.min()) - 1e-3, float(x.max()) + 1e-3)
+    met = np.full((n_rings, n), np.nan)
+    met_volume = np.zeros(n_rings)
+    left_volume = np.zeros(n_rings)
+    below = 0.0
+    start = 0.0
+    for cycle in range(2):
+        start = liner.total()
+        for k in range(n):
+            down = position[k] > position[k - 1]
+            order = range(n_rings - 1, -1, -1) if down else range(n_rings)
+            for i in order:
+                a, b = sorted((float(x[i, k - 1]), float(x[i, k])))
+                outside = down and i == n_rings - 1
+                if b <= a:  # at rest: the film under it
+                    if cycle == 1 and not outside:
+                        met[i, k] = liner.films[bisect.bisect_right(liner.edges, a) - 1]
+                    continue
+                if cycle == 1:
+                    swept = liner.volume(a, b)
+                    if outside:
+                        below += swept
+                    else:
+                        met[i, k] = swept / (b - a)
+                        met_volume[i] += swept
+                    left_volume[i] += left[i, k] * (b - a)
+                liner.lay(a, b, float(left[i, k]))
+    return LinerPasses(met, met_volume, left_volume, below, liner.total() - start)
+
+
 def solve_ring_pack(
     state: CrankTrainState,
     params: RingPack = PAPER_L4_RINGS,
@@ -872,7 +1051,15 @@ def solve_ring_pack(
     ``oil_ring_supply``: the liner's oil film just below the oil-control ring (the last
     ring) at each step [m], the skirt's liner map (:mod:`solver.skirt`); the ring reads
     it on its down-stroke, where that side leads (``dY/dt > 0``), and the pack's
-    ``oil_film`` on its up-stroke."""
+    ``oil_film`` on its up-stroke.
+
+    With ``params.oil_transport`` the rings feed each other: from the pack as above
+    (each ring on the pack's ``oil_film``), each round's films give the liner map of
+    :func:`liner_passes`, what each ring meets on it is its next supply (relaxed,
+    :data:`TRANSPORT_RELAXATION`), and the rounds repeat until the pack's power repeats
+    to :data:`TRANSPORT_TOL`. The oil-control ring's down-stroke keeps its supply from
+    below. A pack that does not settle in :data:`TRANSPORT_ROUNDS` solves raises
+    :class:`~solver.components.ConvergenceError`."""
     params.validate()
     numerics.validate()
     dt = state.step / state.kin.omega
@@ -896,13 +1083,45 @@ def solve_ring_pack(
     supplies: list[np.ndarray | None] = [None] * len(params.rings)
     if oil_ring_supply is not None:
         supplies[-1] = np.where(speed > 0.0, np.asarray(oil_ring_supply, float), np.nan)
-    films = tuple(
-        ring_film(ring, params, state.geom.bore, speed, chain[i], chain[i + 1], dt,
-                  numerics, viscosity=viscosity, supply=supplies[i])
-        for i, ring in enumerate(params.rings)
-    )  # fmt: skip
+
+    def films_on(supply: list[np.ndarray | None]) -> tuple[RingFilm, ...]:
+        return tuple(
+            ring_film(ring, params, state.geom.bore, speed, chain[i], chain[i + 1], dt,
+                      numerics, viscosity=viscosity, supply=supply[i])
+            for i, ring in enumerate(params.rings)
+        )  # fmt: skip
+
+    films = films_on(supplies)
+    passes = None
+    rounds = 1
+    if params.oil_transport:
+        position = np.asarray(state.kin.Y, float)
+        offsets = ring_offsets(params)
+        fed = None
+        last = float(np.mean(np.sum([f.power for f in films], axis=0)))
+        for rounds in range(2, TRANSPORT_ROUNDS + 1):
+            check_time("the ring pack's oil transport, round {}", rounds)
+            passes = liner_passes(position, offsets, np.array([f.left_film for f in films]))
+            new = np.maximum(passes.met, DRY_FILM)
+            w = TRANSPORT_RELAXATION
+            fed = new if fed is None else w * new + (1.0 - w) * fed
+            supply = [fed[i].copy() for i in range(len(params.rings))]
+            outside = np.isnan(passes.met[-1])
+            supply[-1][outside] = np.nan if supplies[-1] is None else supplies[-1][outside]
+            films = films_on(supply)
+            power = float(np.mean(np.sum([f.power for f in films], axis=0)))
+            change = abs(power - last) / max(last, 1e-300)
+            last = power
+            if change <= TRANSPORT_TOL:
+                break
+        else:
+            raise ConvergenceError(
+                f"the ring pack's oil transport: the pack's power still changed by "
+                f"{change:.1e} after {TRANSPORT_ROUNDS} solves (tolerance {TRANSPORT_TOL:.0e})"
+            )
+        passes = liner_passes(position, offsets, np.array([f.left_film for f in films]))
     power = np.sum([f.power for f in films], axis=0)
-    return RingPackSolution(films, lab, chain[:-1].copy(), chain[1:].copy(), power)
+    return RingPackSolution(films, lab, chain[:-1].copy(), chain[1:].copy(), power, passes, rounds)
 
 
 def solve_rings(
@@ -917,7 +1136,8 @@ def solve_rings(
 
     Series: ``ring{i}_min_film``, ``ring{i}_friction`` (on the piston, + towards the
     crank), ``ring{i}_power``, ``ring{i}_contact_force`` and ``ring{i}_contact_share``
-    (:attr:`RingFilm.contact_share`), ``rings_power``, ``blowby`` (mass flow past the last
+    (:attr:`RingFilm.contact_share`), ``ring{i}_left_film`` (:attr:`RingFilm.left_film`,
+    the oil it leaves on the liner), ``rings_power``, ``blowby`` (mass flow past the last
     ring into the crankcase), ``land{k}_pressure``. ``power_loss`` is the cycle mean
     of the ring-pack power of one cylinder, ``friction_work`` its integral over the
     cycle. ``extras`` (:class:`solver.extras.RingsExtras`): ``blowby_volume_flow``, the
@@ -935,6 +1155,7 @@ def solve_rings(
         series[f"ring{i}_power"] = film.power
         series[f"ring{i}_contact_force"] = film.contact_force
         series[f"ring{i}_contact_share"] = film.contact_share
+        series[f"ring{i}_left_film"] = film.left_film
     series["rings_power"] = sol.power
     series["blowby"] = sol.blowby.copy()
     for k in range(sol.labyrinth.pressures.shape[0]):
@@ -954,7 +1175,8 @@ def solve_rings(
             "balance_iterations": float(max(f.iterations for f in sol.films)),
             "blowby_cycles": float(sol.labyrinth.cycles),
             "blowby_residual": float(sol.labyrinth.residual),
-        },
+        }
+        | ({"transport_rounds": float(sol.rounds)} if params.oil_transport else {}),
     )
 
 

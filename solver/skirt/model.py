@@ -305,8 +305,8 @@ class Lubricant:
         down-stroke's inlet
     ring_film : mass-conserving film: the film the oil-control ring leaves below it on
         its up-stroke when the case does not solve the rings [m] (with the rings,
-        half the oil ring's least film at each instant: a full film leaves
-        ``h_T/2`` at its exit)
+        the film the oil ring leaves at each instant, its exit flux over the liner's
+        speed: :attr:`solver.rings.RingFilm.left_film`)
     ring_distance : mass-conserving film: from the oil-control ring's lower edge down
         to the skirt top [m]
     rings_read_liner : mass-conserving film, with the rings in the case: the

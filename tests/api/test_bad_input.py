@@ -318,6 +318,17 @@ CASES: list[Bad] = [
         loc=(*RINGS, "land_volumes_cm3"),
         says="2 volumes for 3 rings",
     ),
+    Bad(
+        "a land height missing",
+        _engine(rings={"land_heights_mm": [3.5]}),
+        loc=(*RINGS, "land_heights_mm"),
+        says="2 heights for 3 rings",
+    ),
+    Bad(
+        "a land of 80 mm",
+        _engine(rings={"land_heights_mm": [3.5, 80]}),
+        loc=(*RINGS, "land_heights_mm", 1),
+    ),
     Bad("gamma of 20", _engine(rings={"gamma": 20}), loc=(*RINGS, "gamma")),
     Bad("kappa of 2.5", _engine(rings={"kappa": 2.5}), loc=(*RINGS, "kappa")),
     Bad(

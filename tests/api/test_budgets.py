@@ -270,6 +270,22 @@ def test_the_skirt_is_booked_by_its_film_its_compliance_and_its_rounds_with_the_
     assert units(soft_mc, WITH_RINGS) == pytest.approx(0.05 + 3 * 4 * 60 + 0.25)
 
 
+def test_rings_that_feed_each_other_are_booked_by_their_rounds() -> None:
+    """Measured at 1 deg (api.budget): 1.9-4.0 s for the 12-15 ring-pack solves, against
+    0.12 s flooded; with the mass-conserving skirt's liner oil, once more a round."""
+    from api.budget import case_units
+
+    def units(skirt: dict[str, Any], rings: dict[str, Any], options: dict[str, Any]) -> float:
+        return case_units({"engine": {"skirt": skirt, "rings": rings}, "options": options})
+
+    moved = {"oil_transport": True}
+    alone = {"crank_step_deg": 1.0, "components": ["rings"]}
+    assert units({}, moved, alone) == pytest.approx(0.05 + 8)
+    assert units({}, {"oil_transport": False}, alone) == pytest.approx(0.05 + 0.25)
+    assert units({}, moved, WITH_RINGS) == pytest.approx(0.05 + 1.5 + 8)
+    assert units(MC_SKIRT, moved, WITH_RINGS) == pytest.approx(0.05 + 3 * 60 + 4 * 8)
+
+
 def mc_case(step: float, **skirt: Any) -> dict[str, Any]:
     return case_body(
         engine={"preset": "paper-l4-1.5", "skirt": {**MC_SKIRT, **skirt}},

@@ -123,6 +123,16 @@ def test_a_list_of_another_length_replaces_the_pack() -> None:
     assert ("engine", "rings", "rings", 0, "lands") in locs
 
 
+def test_the_rings_can_feed_each_other_with_their_own_land_heights() -> None:
+    engine = {"preset": PRESET, "rings": {"oil_transport": True, "land_heights_mm": [4.0, 3.0]}}
+    pack = _case(engine).to_case().engine.rings
+    assert pack is not None
+    assert pack.oil_transport is True
+    assert _close(pack.land_heights, (4e-3, 3e-3))
+    default = _case({"preset": PRESET}).to_case().engine.rings
+    assert default is None or (default.oil_transport is False and default.land_heights is None)
+
+
 def test_every_main_overrides_the_presets_single_item() -> None:
     mains = [{}, {}, {"radial_clearance_um": 30.0}, {}, {}]
     engine = {"preset": PRESET, "bearings": {"mains": mains}}
@@ -266,6 +276,7 @@ def _nudged(value: Any) -> Iterator[Any]:
         yield from ("above", "below", "max", "renamed", "mass_conserving", "reynolds")
     elif value is None:
         yield 1.0
+        yield [3.0, 3.0]  # a list field left null (the rings' land heights)
     elif isinstance(value, list):  # a list of numbers: nudge its first item
         for first in _nudged(value[0]):
             yield [first, *value[1:]]

@@ -196,14 +196,19 @@ def test_the_piston_friction_of_rings_and_skirt_is_in_the_side_force():
 
 
 @pytest.mark.slow
-def test_the_rings_and_the_mass_conserving_skirt_share_the_liners_oil():
+def test_the_rings_and_the_mass_conserving_skirt_share_the_liners_oil(monkeypatch):
     """With the mass-conserving skirt the rings are solved again on the film its liner
     map holds below the oil-control ring, and the skirt again on their friction, until
     the ring pack's power repeats: the rounds and the last change are in the rings'
     convergence, the state the skirt saw is the rings' last, and starving the ring's
-    down-stroke costs friction. Without the coupling the rings are as solved alone."""
-    from solver.case import LINER_ROUNDS, LINER_TOL
+    down-stroke costs friction. Without the coupling the rings are as solved alone.
+    On these coarse numerics one round meets the default 0.5 % (0.42 %), so the
+    tolerance is tightened to 0.2 % to see a second round go on from the first."""
+    from solver.case import LINER_ROUNDS
     from solver.skirt import PAPER_L4_SKIRT, SkirtNumerics, with_changes
+
+    LINER_TOL = 2e-3
+    monkeypatch.setattr("solver.case.LINER_TOL", LINER_TOL)
 
     skirt = with_changes(PAPER_L4_SKIRT, film="mass_conserving")
     numerics = SkirtNumerics(8, 12, max_cycles=5, average_cycles=3, mean_tol=0.9,

@@ -108,6 +108,101 @@ def test_the_land_kernel_is_the_reynolds_film_of_the_reference(
     assert got[2] == pytest.approx(ref[2], rel=1e-3, abs=1e-9)
 
 
+def trailing_exit_flux(ring, h, u, pa, pb, back, hdot=0.0, model=0, h_oil=-1.0):
+    """The kernel's exit flux of ``ring``'s trailing land (the last one the liner
+    passes), along ``+z``, after the solve and the friction's film-fraction sweep."""
+    cross = (PACK.viscosity, PACK.viscosity, 1.0, 1.0, False)
+    dn, df, wn, dz = rings._ring_arrays(ring, NODES)
+    tab, lnh0, inv = rings._pack_tables(PACK)
+    nl = len(ring.lands)
+    j = nl - 1 if u > 0.0 else 0
+    a, b = (pa if j == 0 else back), (pb if j == nl - 1 else back)
+    act = np.zeros(NODES, np.bool_)
+    theta, p = np.ones(NODES), np.zeros(NODES)
+    cond, cont = np.zeros(NODES - 1), np.zeros(NODES - 1)
+    args = (dn[j], df[j], wn[j], dz[j], tab, lnh0, inv, PACK.sigma, *cross)
+    *_, status = k.ring_land_solve(
+        h, hdot, u, a, b, back, *args, h_oil, model, act, theta, p, cond, cont
+    )
+    assert status == 0
+    k.ring_land_friction(
+        h, u, dn[j], df[j], dz[j], tab, lnh0, inv, PACK.sigma, *cross, model, act, theta, p,
+        cond, cont,
+    )  # fmt: skip
+    return k.ring_land_exit_flux(u, h_oil, act, theta, p, cond, cont)
+
+
+@pytest.mark.parametrize("ring_index", [0, 1, 2])
+@pytest.mark.parametrize(("h", "u", "hdot"), [(2e-6, -6.0, 0.0), (0.6e-6, 3.0, -1e-4)])
+@pytest.mark.parametrize("cavitation", ["reynolds", "mass_conserving"])
+def test_the_exit_flux_is_the_reference_films_flux_through_its_trailing_face(
+    ring_index, h, u, hdot, cavitation
+):
+    """A flooded land passes on the finite-volume flux of its last face, as
+    ``solver.lubrication.reynolds.face_fluxes`` gives it for the reference film (its
+    film fraction swept as the kernel's): to 1e-3 of the Couette flow ``|U| h / 2``
+    (the kernel's roughness tables against the exact functions, and the flux is a
+    difference of the pressures those give)."""
+    from solver.lubrication.reynolds import face_fluxes
+
+    ring = PACK.rings[ring_index]
+    pa, pb = 3e5, 1.5e5
+    back = max(pa, pb) if ring.back_pressure == "max" else pb
+    model = 0 if cavitation == "reynolds" else 1
+    got = trailing_exit_flux(ring, h, u, pa, pb, back, hdot, model)
+    nl = len(ring.lands)
+    j = nl - 1 if u > 0.0 else 0
+    a, b = (pa if j == 0 else back), (pb if j == nl - 1 else back)
+    lf = land_film(ring.lands[j], PACK, h, u, a, b, back, hdot, NODES, cavitation)
+    q = face_fluxes(lf.problem, lf.solution)
+    ref = q[-1] if u > 0.0 else q[0]
+    assert got == pytest.approx(ref, abs=1e-3 * abs(u) * h / 2)
+    assert got * u > 0.0  # the oil leaves with the liner
+
+
+@pytest.mark.parametrize("ring_index", [0, 1, 2])
+@pytest.mark.parametrize("u", [-6.0, 3.0])
+def test_a_starved_steady_land_passes_on_no_more_than_the_layer_it_meets(ring_index, u):
+    """Steady and starved (its inlet meniscus inside the land), a land stores nothing:
+    every face that holds oil carries the exit flux (to 1e-9 of it: the tridiagonal
+    solve's round-off), and that is at most the liner's layer ``U h_oil``, less what
+    the inlet wedge's pressure pushes back ahead of the ring (a fifth here). A layer
+    too thin to reach any of the land passes under it untouched, exactly."""
+    ring = PACK.rings[ring_index]
+    h, h_oil, pa = 1.0e-6, 0.8e-6, 1.5e5
+    cross = (PACK.viscosity, PACK.viscosity, 1.0, 1.0, False)
+    dn, df, wn, dz = rings._ring_arrays(ring, NODES)
+    tab, lnh0, inv = rings._pack_tables(PACK)
+    exits = []
+    for j in range(len(ring.lands)):
+        act = np.zeros(NODES, np.bool_)
+        theta, p = np.ones(NODES), np.zeros(NODES)
+        cond, cont = np.zeros(NODES - 1), np.zeros(NODES - 1)
+        args = (dn[j], df[j], wn[j], dz[j], tab, lnh0, inv, PACK.sigma, *cross)
+        *_, status = k.ring_land_solve(
+            h, 0.0, u, pa, pa, pa, *args, h_oil, 0, act, theta, p, cond, cont
+        )
+        assert status == 0
+        k.ring_land_friction(
+            h, u, dn[j], df[j], dz[j], tab, lnh0, inv, PACK.sigma, *cross, 0, act, theta, p,
+            cond, cont,
+        )  # fmt: skip
+        exit_flux = k.ring_land_exit_flux(u, h_oil, act, theta, p, cond, cont)
+        held = act | (theta >= 1.0)
+        upstream = held[:-1] if u > 0.0 else held[1:]
+        th = theta[:-1] if u > 0.0 else theta[1:]
+        q = 0.5 * u * cont * th - cond * np.diff(p)
+        assert upstream.sum() >= 10  # the film is not a sliver
+        assert q[upstream] == pytest.approx(exit_flux, rel=1e-9)
+        exits.append(exit_flux / (u * h_oil))
+    assert 0.5 < min(exits)
+    assert max(exits) < 1.0
+    thin = 1e-9  # below every node's Couette content / 2
+    assert trailing_exit_flux(ring, h, u, pa, pa, pa, 0.0, 0, thin) == pytest.approx(
+        u * thin, rel=1e-14
+    )
+
+
 def test_the_march_kernel_follows_its_reference_on_the_reference_films():
     """The kernel's march against the plain march of ``ring_march_ref`` whose balance
     is the reference land film (exact roughness functions): the same films over a
@@ -142,7 +237,7 @@ def test_the_march_kernel_follows_its_reference_on_the_reference_films():
     assert ref_status[0] == 0
     dn, df, wn, dz = rings._ring_arrays(ring, NODES)
     tab, lnh0, inv = rings._pack_tables(PACK)
-    out = np.empty((7, n))
+    out = np.empty((8, n))
     status, *_ = k.ring_march(
         u_arr, pa_s[None], pb_s[None], back, dt, load, dn, df, wn, dz, tab, lnh0, inv,
         PACK.sigma, np.full(n, PACK.viscosity), np.full(n, PACK.viscosity), np.ones(n), 1.0,
@@ -154,6 +249,33 @@ def test_the_march_kernel_follows_its_reference_on_the_reference_films():
     assert out[1] == pytest.approx(ref[1], rel=1e-3, abs=1e-3 * np.max(np.abs(ref[1])))
     assert out[4] + out[5] == pytest.approx(ref[4] + ref[5], rel=1e-3)  # friction
     assert np.ptp(ref[0]) > 0.3 * ref[0].max()  # the film did move
+
+
+def test_the_march_climbs_out_of_a_kink_of_its_residual():
+    """A starved meniscus crossing a node makes the balance residual steep in one step
+    and, in the next, rise a little where it should fall. The secant slope of the
+    first (-1e7) must not be kept through the second: at 2e-9 a step it would creep at
+    the kink until ``max_iter``. The march takes the default slope when the residual
+    rises, steps off the kink and finds the root (0.3 above it)."""
+    x0 = math.log(1e-6)
+
+    def balance(x, h1, h2, steady, step):
+        if step == 0:
+            r = 1e7 * (x0 - x)
+        elif x < x0 + 0.01:
+            r = 0.05 + 1e-3 * (x - x0)  # rises: the kink
+        else:
+            r = 0.3 - (x - x0)
+        return r, 0.0, 0.0, 0.0
+
+    nm = RingNumerics()
+    status, *_, out = k.ring_march_ref(
+        balance, lambda h, u, step: 0.0, np.array([1.0, 1.0]), 0.1,
+        np.array([x0 + 1e-6, x0 + 2e-6]), False, nm.balance_tol, nm.film_tol, 200,
+        math.log(nm.min_film), math.log(nm.max_film),
+    )  # fmt: skip
+    assert status == 0
+    assert math.log(out[0, 1]) == pytest.approx(x0 + 0.3, abs=1e-8)
 
 
 def test_the_kernels_cross_law_is_the_oil_modules():

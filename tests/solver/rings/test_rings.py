@@ -31,7 +31,9 @@ from solver.rings import (
     Ring,
     RingNumerics,
     land_film,
+    liner_passes,
     ring_film,
+    ring_offsets,
     rings_component,
     solve_ring_pack,
     solve_rings,
@@ -355,6 +357,82 @@ def test_the_oil_ring_reads_the_liner_below_it_on_its_down_stroke_only(state, ba
     assert oil_ring.contact_force[down].mean() > flooded.contact_force[down].mean()
     up_only = solve_ring_pack(state, oil_ring_supply=np.where(down, np.nan, 0.2e-6))
     np.testing.assert_array_equal(up_only.power, base.power)
+
+
+# --------------------------------------------------------------------------- #
+# The oil a ring leaves, and the oil carried from ring to ring
+# --------------------------------------------------------------------------- #
+
+
+def test_a_flooded_ring_leaves_at_least_half_its_least_film(base):
+    """A full film leaves its exit with its Couette content ``U h_T / 2`` at least (it
+    ruptures at or past the least gap), and where the gas pushes oil through, more:
+    the film left is half the least film or more at nine steps in ten, never below
+    0.7 of it (a film closing on a reversal takes oil back in), and never above the
+    gap at the trailing edge (the cap)."""
+    for film in base.films:
+        ratio = film.left_film / (0.5 * film.min_film)
+        assert np.mean(ratio >= 1.0 - 1e-9) > 0.9
+        assert ratio.min() > 0.7
+        assert np.median(ratio) > 1.2
+
+
+def test_the_liner_map_keeps_the_oils_books(state):
+    """Every film laid on the map is met by a ring or swept off below the pack by the
+    oil-control ring's down-stroke: whatever the films, the books close and the map
+    repeats over the cycle, to round-off (1e-12 of the oil laid)."""
+    rng = np.random.default_rng(5)
+    n = state.crank_deg.size
+    left = rng.uniform(0.1e-6, 3e-6, (3, n))
+    passes = liner_passes(np.asarray(state.kin.Y), ring_offsets(PAPER_L4_RINGS), left)
+    total = passes.left_volume.sum()
+    books = passes.met_volume.sum() + passes.below + passes.stored
+    assert books == pytest.approx(total, rel=1e-12)
+    assert abs(passes.stored) < 1e-12 * total
+
+
+def test_each_ring_meets_what_the_ring_ahead_of_it_left(state):
+    """Mid-stroke, going down, the oil-control ring leads: the second ring meets what
+    it left and the top ring what the second left; going up the top ring leads and
+    meets what it left itself on the way down, and each ring below meets the one above.
+    Uniform films per ring make each of these exact."""
+    n = state.crank_deg.size
+    y = np.asarray(state.kin.Y)
+    f = np.array([1e-6, 2e-6, 3e-6])
+    passes = liner_passes(y, ring_offsets(PAPER_L4_RINGS), np.repeat(f[:, None], n, axis=1))
+    stroke = y.max() - y.min()
+    mid = np.abs(y - (y.min() + 0.5 * stroke)) < 0.2 * stroke
+    speed = np.asarray(state.kin.Yd)
+    down, up = mid & (speed > 0.0), mid & (speed < 0.0)
+    np.testing.assert_allclose(passes.met[1, down], f[2], rtol=1e-12)
+    np.testing.assert_allclose(passes.met[0, down], f[1], rtol=1e-12)
+    np.testing.assert_allclose(passes.met[0, up], f[0], rtol=1e-12)
+    np.testing.assert_allclose(passes.met[1, up], f[0], rtol=1e-12)
+    np.testing.assert_allclose(passes.met[2, up], f[1], rtol=1e-12)
+    assert np.all(np.isnan(passes.met[2, speed > 0.0]))  # its oil comes from below
+
+
+def test_rings_fed_by_each_other_run_starved_and_lose_more(state, base):
+    """With the oil carried from ring to ring the compression rings meet what the oil
+    ring passes, tenths of a micron, not a flooded liner: they touch more and the pack
+    loses more, the oil ring least (its down-stroke is still flooded from below)."""
+    moved = solve_ring_pack(state, replace(PAPER_L4_RINGS, oil_transport=True))
+    assert 1 < moved.rounds <= 30
+    assert moved.passes is not None
+    for i in (0, 1):
+        assert np.nanmedian(moved.passes.met[i]) < 1e-6
+        assert moved.films[i].contact_force.mean() > base.films[i].contact_force.mean()
+    gains = [a.power.mean() / b.power.mean() for a, b in zip(moved.films, base.films, strict=True)]
+    assert min(gains) > 1.0
+    assert gains[2] < min(gains[:2])
+
+
+def test_land_heights_give_one_per_pair_of_rings():
+    assert ring_offsets(PAPER_L4_RINGS) == pytest.approx([0.0, 4.85e-3, 10.35e-3], abs=1e-12)
+    with pytest.raises(InputError, match="land_heights"):
+        replace(PAPER_L4_RINGS, land_heights=(3e-3,)).validate()
+    with pytest.raises(InputError, match="land_heights"):
+        replace(PAPER_L4_RINGS, land_heights=(3e-3, -1.0)).validate()
 
 
 # --------------------------------------------------------------------------- #
