@@ -10,7 +10,9 @@ Printed (medians of ``repeats`` runs, the numba kernels compiled beforehand):
   cycle (the unit of work the target is about);
 * the blow-by labyrinth until periodic;
 * the whole component, ``solve_rings``: labyrinth, spin-up and the film cycles
-  until the trace repeats (usually two).
+  until the trace repeats (usually two);
+* the pack whose rings feed each other through the liner (``oil_transport``): its
+  rounds of the whole pack until the pack's power repeats (a few repeats only).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -89,6 +92,13 @@ def main() -> None:
         f"{median_ms(lambda: solve_rings(st), args.repeats)}; mean power "
         f"{result.power_loss:.1f} W, blow-by "
         f"{result.extras.blowby_volume_flow * 60e3:.2f} l/min per cylinder"
+    )
+    moved = replace(pack, oil_transport=True)
+    fed = solve_ring_pack(st, moved)
+    print(
+        f"solve_ring_pack with oil_transport ({fed.rounds} rounds): "
+        f"{median_ms(lambda: solve_ring_pack(st, moved), max(args.repeats // 10, 2))}; "
+        f"mean power {float(np.mean(fed.power)):.1f} W"
     )
 
 
