@@ -65,7 +65,6 @@ march in time) are the ring-pack section of :mod:`solver.lubrication.kernels`.
 
 from __future__ import annotations
 
-import bisect
 import math
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
@@ -78,6 +77,7 @@ from solver.extras import FilmOil, FixedViscosity, RingsExtras, Span
 from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
+from solver.lubrication.liner import LinerOil
 from solver.params import InputError, OilEffects
 from solver.rings import blowby, kernels
 
@@ -959,41 +959,6 @@ class LinerPasses:
     stored: float
 
 
-class _LinerFilm:
-    """The film on a stretch of liner, piecewise constant between sorted edges: a ring
-    lays its film exactly over what it swept, so what the next ring meets is what was
-    laid, without a grid's smearing."""
-
-    def __init__(self, lo: float, hi: float) -> None:
-        self.edges = [lo, hi]
-        self.films = [0.0]
-
-    def _cut(self, x: float) -> int:
-        """Make ``x`` an edge; its index."""
-        i = bisect.bisect_left(self.edges, x)
-        if self.edges[i] != x:
-            self.edges.insert(i, x)
-            self.films.insert(i, self.films[i - 1])
-        return i
-
-    def volume(self, a: float, b: float) -> float:
-        """Oil on ``a..b`` [m^2, per unit circumference]."""
-        i = bisect.bisect_right(self.edges, a) - 1
-        total = 0.0
-        while i < len(self.films) and self.edges[i] < b:
-            total += (min(self.edges[i + 1], b) - max(self.edges[i], a)) * self.films[i]
-            i += 1
-        return total
-
-    def lay(self, a: float, b: float, film: float) -> None:
-        i, j = self._cut(a), self._cut(b)
-        del self.edges[i + 1 : j]
-        self.films[i:j] = [film]
-
-    def total(self) -> float:
-        return float(np.dot(np.diff(self.edges), self.films))
-
-
 def liner_passes(position: np.ndarray, offsets: np.ndarray, left: np.ndarray) -> LinerPasses:
     """The oil the rings meet when each ring meets what the last ring to pass a height
     of the liner left there, over a periodic cycle.
@@ -1003,19 +968,22 @@ def liner_passes(position: np.ndarray, offsets: np.ndarray, left: np.ndarray) ->
     leads goes first (the oil-control ring going down, the top ring going up). What a
     ring meets is the mean film over what it sweeps. The oil-control ring's
     down-stroke meets the oil below the pack, which this map does not hold (the
-    caller's supply), so its ``met`` is NaN there. Two cycles: the first lays the
-    map, the second meets it.
+    caller's supply), so its ``met`` is NaN there. The map is one column of the
+    liner's oil strip (:class:`solver.lubrication.liner.LinerOil`, exact cells). Two
+    cycles: the first lays the map, the second meets it.
     """
     n_rings, n = left.shape
     x = position[None, :] + offsets[:, None]
-    liner = _LinerFilm(float(x.min()) - 1e-3, float(x.max()) + 1e-3)
+    # one column round the bore; no bow (nothing is pushed ahead) and no snapping
+    liner = LinerOil(1, float(x.min()) - 1e-3, float(x.max()) + 1e-3, 0.0, 0.0)
+    ones = np.ones(1)
     met = np.full((n_rings, n), np.nan)
     met_volume = np.zeros(n_rings)
     left_volume = np.zeros(n_rings)
     below = 0.0
     start = 0.0
     for cycle in range(2):
-        start = liner.total()
+        start = liner.total(ones)
         for k in range(n):
             down = position[k] > position[k - 1]
             order = range(n_rings - 1, -1, -1) if down else range(n_rings)
@@ -1024,18 +992,18 @@ def liner_passes(position: np.ndarray, offsets: np.ndarray, left: np.ndarray) ->
                 outside = down and i == n_rings - 1
                 if b <= a:  # at rest: the film under it
                     if cycle == 1 and not outside:
-                        met[i, k] = liner.films[bisect.bisect_right(liner.edges, a) - 1]
+                        met[i, k] = float(liner.film_at(a)[0])
                     continue
+                removed, laid = liner.lay(a, b, float(left[i, k]))
                 if cycle == 1:
-                    swept = liner.volume(a, b)
                     if outside:
-                        below += swept
+                        below += float(removed[0])
                     else:
-                        met[i, k] = swept / (b - a)
-                        met_volume[i] += swept
-                    left_volume[i] += left[i, k] * (b - a)
-                liner.lay(a, b, float(left[i, k]))
-    return LinerPasses(met, met_volume, left_volume, below, liner.total() - start)
+                        met[i, k] = float(removed[0]) / (b - a)
+                        met_volume[i] += float(removed[0])
+                    left_volume[i] += float(laid[0])
+            liner.merge()
+    return LinerPasses(met, met_volume, left_volume, below, liner.total(ones) - start)
 
 
 def solve_ring_pack(

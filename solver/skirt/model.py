@@ -99,6 +99,7 @@ from solver.lubrication import oil as lube
 from solver.lubrication import reynolds as rey
 from solver.lubrication import roughness as rough
 from solver.lubrication.kernels import OK, STATUS_TEXT
+from solver.lubrication.liner import LinerOil
 from solver.params import Case, InputError, OilEffects, OperatingPoint, Options
 from solver.presets import PAPER_L4, load_preset
 from solver.skirt import kernels as kern
@@ -291,7 +292,7 @@ class Lubricant:
     film : ``"mass_conserving"``: the Elrod–Adams film of
         :func:`solver.skirt.kernels.skirt_mc_solve`, a film fraction carried
         from step to step, fed at the leading edge by the oil on the liner
-        (:class:`_LinerOil`): below the skirt the film ``lower_liner_film`` that the
+        (:class:`LinerOil`): below the skirt the film ``lower_liner_film`` that the
         oil thrown off the crank keeps there, above it the film the oil-control ring
         leaves on its up-stroke. ``"reynolds"`` (the default): a film that ruptures
         at 0 gauge (Reynolds / Swift–Stieber) without transport, flooded unless
@@ -1131,101 +1132,6 @@ class _Stats:
     iterations: list[int] = field(default_factory=list)
 
 
-class _LinerOil:
-    """The oil film on the strip of liner that one land sweeps, per column of the land,
-    along ``s = Y + z`` (the height below the skirt top at TDC) [m]; amounts per
-    column are film times length [m^2] (times the column's width, a volume).
-
-    The film is piecewise constant between edges. Every operation on an interval first
-    puts edges at its ends, splitting the cells it cuts (exact: a cell's film is
-    uniform), so a skirt edge that crosses a cell in several steps takes just the oil
-    it passes over and leaves none behind. Edges between cells that hold the same film
-    in every column (emptied, laid by the ring, wet from below) are dropped after each
-    step (:meth:`merge`), which keeps a strip to a few dozen cells (24-77 at 2-0.5 deg)."""
-
-    def __init__(self, nx: int, s_min: float, s_max: float, spread: float, film: float):
-        self.spread = spread  # the length a bow of oil pushed ahead of an edge takes [m]
-        self.edges = np.array([s_min, s_max])
-        self.h = np.full((nx, 1), film)
-        self._snap = 1e-6 * spread  # an edge this near an existing one is that one
-
-    def _edge(self, s: float) -> int:
-        """The index of the edge at ``s`` (clipped to the strip), put there if new."""
-        e = self.edges
-        if s <= e[0]:
-            return 0
-        if s >= e[-1]:
-            return len(e) - 1
-        k = int(np.searchsorted(e, s))  # e[k - 1] < s <= e[k]
-        if e[k] - s <= self._snap:
-            return k
-        if s - e[k - 1] <= self._snap:
-            return k - 1
-        self.edges = np.insert(e, k, s)
-        self.h = np.insert(self.h, k, self.h[:, k - 1], axis=1)
-        return k
-
-    def _cells(self, a: float, b: float) -> tuple[slice, np.ndarray]:
-        """The cells that make up ``[min(a, b), max(a, b)]`` and their lengths."""
-        lo = self._edge(min(a, b))
-        hi = self._edge(max(a, b))  # at or after lo, so lo's index stands
-        return slice(lo, hi), np.diff(self.edges[lo : hi + 1])
-
-    def available(self, a: float, b: float) -> np.ndarray:
-        """Oil on ``[a, b]`` per column [m^2]."""
-        cells, length = self._cells(a, b)
-        return self.h[:, cells] @ length
-
-    def empty(self, a: float, b: float) -> np.ndarray:
-        """Take all the oil on ``[a, b]``; returns it per column [m^2]."""
-        cells, length = self._cells(a, b)
-        taken = self.h[:, cells] @ length
-        self.h[:, cells] = 0.0
-        return taken
-
-    def deposit(self, a: float, b: float, amount: np.ndarray) -> None:
-        """Spread ``amount`` per column [m^2] evenly over ``[a, b]`` (over
-        ``[a, a + spread]`` when the interval is empty)."""
-        if abs(b - a) <= self._snap:
-            b = a + self.spread
-        cells, length = self._cells(a, b)
-        total = float(length.sum())
-        if total <= 0.0:  # wholly off the strip: cannot happen inside its margins
-            raise AssertionError(f"liner strip: deposit at {a:.6e} m off the strip")
-        self.h[:, cells] += (amount / total)[:, None]
-
-    def lay(self, a: float, b: float, film: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
-        """Replace the film on ``[a, b]`` by ``film`` [m]; returns the oil removed and
-        the oil laid per column [m^2]."""
-        cells, length = self._cells(a, b)
-        removed = self.h[:, cells] @ length
-        film = np.broadcast_to(np.asarray(film, float), (self.h.shape[0],))
-        self.h[:, cells] = film[:, None]
-        return removed, film * float(length.sum())
-
-    def set_below(self, s: float, film: float) -> np.ndarray:
-        """The film below ``s`` becomes ``film``: the oil thrown off the crank wets the
-        exposed liner, the excess drains; returns the oil added (less the drained) per
-        column [m^2]."""
-        k = self._edge(s)
-        added = (film - self.h[:, k:]) @ np.diff(self.edges[k:])
-        self.h[:, k:] = film
-        return added
-
-    def merge(self) -> None:
-        """Drop the edges between neighbouring cells of the same film in every column."""
-        h = self.h
-        starts = np.concatenate(([True], np.any(h[:, 1:] != h[:, :-1], axis=0)))
-        if starts.all():
-            return
-        self.h = h[:, starts]
-        self.edges = np.concatenate((self.edges[:-1][starts], self.edges[-1:]))
-
-    def total(self, widths: np.ndarray) -> float:
-        """All the oil on the strip [m^3]."""
-        return float(widths @ (self.h @ np.diff(self.edges)))
-
-
 OIL_BOOKS = ("inflow", "backflow", "outflow", "side", "stored", "supply", "ring_in", "ring_out",
              "liner")  # fmt: skip
 """The oil books of a mass-conserving cycle, per land [m^3]: the gap's inflow at the
@@ -1249,10 +1155,10 @@ class _Model:
         self.compliant = params.geometry.land_stiffness is not None
         self.length = params.geometry.length
         self.dt = 0.0
-        self.liners: tuple[_LinerOil, ...] = ()
+        self.liners: tuple[LinerOil, ...] = ()
         # the liner between the lands, which no land wipes: the oil ring lays and
         # scrapes it and the crank wets it, as under the lands
-        self.off_land: _LinerOil | None = None
+        self.off_land: LinerOil | None = None
         circumference = 2.0 * math.pi * params.geometry.radius
         self.off_width = max(circumference - sum(float(x.wx.sum()) for x in self.lands), 0.0)
         self.circumference = circumference
@@ -1269,8 +1175,8 @@ class _Model:
         s_max = float(np.max(y)) + self.length + 3.0 * spread
         nx = self.lands[0].shape[0]
         film = self.lub.lower_liner_film
-        self.liners = tuple(_LinerOil(nx, s_min, s_max, spread, film) for _ in self.lands)
-        self.off_land = _LinerOil(1, s_min, s_max, spread, film)
+        self.liners = tuple(LinerOil(nx, s_min, s_max, spread, film) for _ in self.lands)
+        self.off_land = LinerOil(1, s_min, s_max, spread, film)
         for land in self.lands:
             land.theta_old[:] = np.minimum(1.0, 2.0 * film / land.h0)
 
@@ -1328,7 +1234,7 @@ class _Model:
             land.h_in = land.h_in_step * (end / mean if mean > 0.0 else 0.0)
 
     def _oil_ring(
-        self, liner: _LinerOil, y_prev: float, y_now: float, ring_film: float
+        self, liner: LinerOil, y_prev: float, y_now: float, ring_film: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The oil-control ring over the step on one strip: on its up-stroke it lays its
         film; on its down-stroke it meets the film below it, passes its own film on

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import itertools
 import math
 from dataclasses import replace
 from types import SimpleNamespace
@@ -647,39 +646,6 @@ def test_the_oil_ring_meets_the_film_it_left_until_it_reaches_the_skirts_trail()
     assert np.all(below[beyond] > lub.ring_film)
     off = with_changes(MASS_CONSERVING, rings_read_liner=False)
     assert "oil_ring_supply" not in solve_skirt(state, off, numerics).series
-
-
-def test_an_edge_crossing_the_liner_strip_in_many_steps_takes_all_its_oil():
-    """The strip splits a cell where an edge stops in it, so sweeping ``[0, L]`` in
-    seven uneven steps takes the oil of one sweep, where a strip of uniform cells
-    would leave about ``(1 - 1/n)^n`` of a cell behind at each (a third, at n = 3);
-    and each operation keeps the books (a deposit, a lay, the crank's wetting)."""
-    from solver.skirt.model import _LinerOil
-
-    widths = np.array([1.0, 2.0])
-    film = np.array([3e-6, 5e-6])
-    strip = _LinerOil(2, -1e-3, 10e-3, 0.1e-3, 0.0)
-    strip.set_below(-1e-3, 4e-6)  # every column wet to 4 um ...
-    strip.lay(0.0, 6e-3, film)  # ... and the part a skirt edge will cross as it lays
-    edges = [0.0, 0.3e-3, 0.35e-3, 1.7e-3, 1.71e-3, 4.0e-3, 5.999e-3, 6e-3]
-    taken = sum(strip.empty(a, b) for a, b in itertools.pairwise(edges))
-    np.testing.assert_allclose(taken, film * 6e-3, rtol=1e-12)
-    assert strip.available(0.0, 6e-3) == pytest.approx([0.0, 0.0], abs=1e-24)
-    before = strip.total(widths)
-    strip.deposit(6e-3, 6.1e-3, np.array([1e-9, 2e-9]))  # a bow ahead of the edge
-    assert strip.total(widths) - before == pytest.approx(5e-9, rel=1e-12)
-    removed, laid = strip.lay(-0.5e-3, 0.5e-3, 0.5e-6)  # the oil ring's film
-    assert removed == pytest.approx(4e-6 * 0.5e-3, rel=1e-12)
-    np.testing.assert_allclose(laid, 0.5e-9, rtol=1e-12)
-    total = strip.total(widths)
-    added = strip.set_below(8e-3, 4e-6)
-    assert strip.total(widths) == pytest.approx(total + float(widths @ added), rel=1e-12)
-    # the edges between cells of one film go, and the books with them stay
-    cells = strip.h.shape[1]
-    strip.merge()
-    assert strip.h.shape[1] < cells
-    assert strip.total(widths) == pytest.approx(total + float(widths @ added), rel=1e-12)
-    assert np.all(np.diff(strip.edges) > 0.0)
 
 
 # --------------------------------------------------------------------------- #
