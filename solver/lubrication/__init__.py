@@ -11,4 +11,5 @@ reynolds    1-D/2-D finite-volume average Reynolds solvers, cavitation (Reynolds
 roughness   Patir-Cheng flow factors and Greenwood-Tripp asperity contact
 oil         the engine oil: grades, Walther/Vogel temperature laws, density, HTHS-anchored
             Cross shear thinning, Barus piezoviscosity, the liner's temperature profile
+liner       the oil film on the liner, exact cells the skirt's lands and the rings sweep
 """
