@@ -364,17 +364,23 @@ def test_the_oil_ring_reads_the_liner_below_it_on_its_down_stroke_only(state, ba
 # --------------------------------------------------------------------------- #
 
 
-def test_a_flooded_ring_leaves_at_least_half_its_least_film(base):
+def test_a_flooded_ring_leaves_at_least_half_its_least_film(state, base):
     """A full film leaves its exit with its Couette content ``U h_T / 2`` at least (it
     ruptures at or past the least gap), and where the gas pushes oil through, more:
     the film left is half the least film or more at nine steps in ten, never below
     0.7 of it (a film closing on a reversal takes oil back in), and never above the
     gap at the trailing edge (the cap)."""
-    for film in base.films:
+    from solver.rings import model as rings_model
+
+    u = -np.asarray(state.kin.Yd)
+    for ring, film in zip(PAPER_L4_RINGS.rings, base.films, strict=True):
         ratio = film.left_film / (0.5 * film.min_film)
         assert np.mean(ratio >= 1.0 - 1e-9) > 0.9
         assert ratio.min() > 0.7
         assert np.median(ratio) > 1.2
+        drop = rings_model._ring_arrays(ring, RingNumerics().nodes_per_land)[0]
+        exit_gap = film.min_film + np.where(u > 0.0, drop[-1, -1], drop[0, 0])
+        assert np.all(film.left_film <= exit_gap * (1.0 + 1e-12))
 
 
 def test_the_liner_map_keeps_the_oils_books(state):
